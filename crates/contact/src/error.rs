@@ -1,0 +1,12 @@
+//! Errors of the contact crate.
+
+/// Bad contact-law parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ContactError {
+    /// The penalty stiffness must be positive.
+    #[error("contact stiffness must be positive (MPa/µm), got {0}")]
+    Stiffness(f64),
+    /// The gap tolerance must be positive.
+    #[error("gap tolerance must be positive (µm), got {0}")]
+    Tolerance(f64),
+}

@@ -1,0 +1,71 @@
+//! Penalty law `p = ε ⟨−g⟩`, `−∂p/∂g = ε` in contact.
+
+use fe_core::{ContactLaw, NormalResponse};
+
+use crate::error::ContactError;
+
+/// Penalty contact with stiffness ε (MPa/µm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penalty {
+    stiffness: f64,
+}
+
+impl Penalty {
+    /// Checks ε > 0.
+    pub fn new(stiffness: f64) -> Result<Self, ContactError> {
+        if stiffness.is_finite() && stiffness > 0.0 {
+            Ok(Self { stiffness })
+        } else {
+            Err(ContactError::Stiffness(stiffness))
+        }
+    }
+}
+
+impl ContactLaw for Penalty {
+    fn name(&self) -> String {
+        format!("penalty ε = {:.4e} MPa/µm", self.stiffness)
+    }
+
+    fn normal(&self, gap: f64, _multiplier: f64) -> NormalResponse {
+        if gap < 0.0 {
+            NormalResponse {
+                pressure: -self.stiffness * gap,
+                stiffness: self.stiffness,
+            }
+        } else {
+            NormalResponse {
+                pressure: 0.0,
+                stiffness: 0.0,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn penalty_works() {
+        let p = Penalty::new(100.0).unwrap();
+        assert_eq!(
+            p.normal(-0.01, 0.0),
+            NormalResponse {
+                pressure: 1.0,
+                stiffness: 100.0
+            }
+        );
+        assert_eq!(p.normal(0.01, 0.0).pressure, 0.0);
+        assert_eq!(p.penetration_tolerance(), None);
+        // Stiffness is the derivative of the pressure.
+        let h = 1e-7;
+        let fd = -(p.normal(-0.02 + h, 0.0).pressure - p.normal(-0.02 - h, 0.0).pressure) / (2.0 * h);
+        assert!((fd - p.normal(-0.02, 0.0).stiffness).abs() < 1e-6);
+    }
+
+    #[test]
+    fn penalty_handles_errors() {
+        assert_eq!(Penalty::new(0.0), Err(ContactError::Stiffness(0.0)));
+        assert!(Penalty::new(f64::NAN).is_err());
+    }
+}

@@ -1,0 +1,100 @@
+//! The `Constitutive` port: the stress response of the rubber at one integration point.
+//!
+//! Plane strain: the in-plane deformation gradient `F` (2×2) is given, `F33 = 1`. A law splits
+//! its strain energy as `W = W_iso(C̄) + U(J)` (Simo–Taylor–Pister 1985): the element evaluates
+//! the isochoric part at every Gauss point and the volumetric part `U` once per element at the
+//! mean dilatation (Q1P0), which is what keeps near-incompressible rubber (K/G ~ 10³) from locking.
+
+use nalgebra::{Matrix2, Matrix4};
+
+/// Which kinematics a law is written for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kinematics {
+    /// Geometrically linear: the law's stress is the Cauchy stress of the small strain
+    /// `ε = sym(F − I)`; the element uses the linearised dilatation.
+    Small,
+    /// Large strain: the law returns the first Piola–Kirchhoff stress `P = ∂W/∂F`.
+    Finite,
+}
+
+/// Isochoric response at one integration point.
+#[derive(Debug, Clone, Copy)]
+pub struct IsochoricResponse {
+    /// First Piola–Kirchhoff stress `P` (in-plane components), MPa.
+    pub stress: Matrix2<f64>,
+    /// `∂P/∂F` over the index pairs (11, 12, 21, 22) in that order, MPa. For a viscoelastic law:
+    /// the consistent algorithmic tangent of the time-discrete update.
+    pub tangent: Matrix4<f64>,
+    /// Stored (Helmholtz) energy density at the end of the step, MPa (= µJ/µm³... per unit volume).
+    pub stored_energy: f64,
+    /// Viscous dissipation density in this step, MPa (zero for elastic laws).
+    pub dissipation: f64,
+}
+
+/// Volumetric energy `U(J)` and its first two derivatives.
+#[derive(Debug, Clone, Copy)]
+pub struct VolumetricResponse {
+    /// `U(J)`, MPa.
+    pub energy: f64,
+    /// `U'(J)` (the hydrostatic pressure with sign: positive in tension), MPa.
+    pub pressure: f64,
+    /// `U''(J)`, MPa.
+    pub stiffness: f64,
+}
+
+/// A point law failed (a physics failure, reported as an `Err`, never a panic).
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
+pub enum ConstitutiveError {
+    /// The element is inverted or degenerate at this point.
+    #[error("non-positive Jacobian det F = {det_f:.3e}: the element is inverted (reduce the load step)")]
+    InvertedElement {
+        /// det F at the point.
+        det_f: f64,
+    },
+    /// The law cannot evaluate this state (NaN, overflow).
+    #[error("material law failed: {0}")]
+    Invalid(String),
+}
+
+/// A stress–strain law at one integration point, history carried in a caller-owned slice.
+///
+/// ```
+/// use fe_core::{Constitutive, Kinematics};
+/// fn describe(law: &dyn Constitutive) -> String {
+///     format!("{} ({:?}), G0 = {} MPa", law.name(), law.kinematics(), law.instantaneous_shear_modulus())
+/// }
+/// ```
+pub trait Constitutive: Send + Sync {
+    /// A one-line description for `hysfric check` and logs.
+    fn name(&self) -> String;
+    /// Kinematics this law is written for.
+    fn kinematics(&self) -> Kinematics;
+    /// Number of history values per integration point (0 for elastic laws).
+    fn history_len(&self) -> usize {
+        0
+    }
+    /// Writes the initial (virgin) history into `history` (`history_len()` values).
+    fn init_history(&self, history: &mut [f64]) {
+        history.iter_mut().for_each(|h| *h = 0.0);
+    }
+    /// Isochoric stress and tangent at in-plane deformation gradient `f` after a time step `dt`
+    /// (s) from the history `history_old`; writes the updated history into `history_new`.
+    fn isochoric(
+        &self,
+        f: &Matrix2<f64>,
+        dt: f64,
+        history_old: &[f64],
+        history_new: &mut [f64],
+    ) -> Result<IsochoricResponse, ConstitutiveError>;
+    /// Volumetric energy `U(J)` (J = area ratio in plane strain) and derivatives.
+    fn volumetric(&self, j: f64) -> VolumetricResponse;
+    /// Instantaneous (glassy) small-strain shear modulus G0, MPa.
+    fn instantaneous_shear_modulus(&self) -> f64;
+    /// Small-strain bulk modulus K, MPa.
+    fn bulk_modulus(&self) -> f64;
+    /// Instantaneous plane-strain modulus `E* = E/(1 − ν²) = 4G(3K + G)/(3K + 4G)`, MPa.
+    fn plane_strain_modulus(&self) -> f64 {
+        let (g, k) = (self.instantaneous_shear_modulus(), self.bulk_modulus());
+        4.0 * g * (3.0 * k + g) / (3.0 * k + 4.0 * g)
+    }
+}

@@ -1,0 +1,357 @@
+//! Four-node plane-strain quadrilateral with mean dilatation (Q1P0) for near-incompressible
+//! rubber.
+//!
+//! The element energy is (Simo, Taylor & Pister 1985, CMAME 51):
+//!
+//! `Π_e = Σ_gp w |J0| W_iso(F_gp) + V_e U(θ),  θ = a_e(x) / V_e`
+//!
+//! with `a_e` the current element area (exact for a bilinear quad: the shoelace formula, a
+//! quadratic function of the nodal coordinates) and `V_e` its reference area. Because `θ` is a
+//! function of the displacements, the residual and tangent are plain derivatives of one
+//! potential and the tangent is symmetric:
+//!
+//! `r = Σ Bᵀ P w|J0| + U'(θ) ∂a/∂x`,
+//! `K = Σ Bᵀ A B w|J0| + U''(θ)/V (∂a/∂x)(∂a/∂x)ᵀ + U'(θ) ∂²a/∂x²`.
+//!
+//! Under small kinematics `θ = 1 + (∂a/∂X · u)/V` (linear) and the last term drops.
+//! [`Volumetric::Full`] evaluates `U(det F)` at every Gauss point instead: the plain
+//! displacement Q4, which locks as ν → ½ (kept for the locking test).
+
+use nalgebra::{Matrix2, Matrix4, SMatrix, SVector};
+
+use crate::constitutive::{Constitutive, ConstitutiveError, Kinematics};
+
+/// How the volumetric energy is integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Volumetric {
+    /// One mean dilatation per element (Q1P0): locking-free.
+    #[default]
+    MeanDilatation,
+    /// `U(det F)` at each of the 2×2 Gauss points: plain displacement Q4 (locks).
+    Full,
+}
+
+/// Element residual (µm·MPa), tangent (MPa) and energies (µm²·MPa) for nodal displacements.
+#[derive(Debug, Clone, Copy)]
+pub struct ElementOutput {
+    /// Internal force vector, local order (u0, v0, u1, v1, …).
+    pub residual: SVector<f64, 8>,
+    /// Tangent stiffness (symmetric).
+    pub tangent: SMatrix<f64, 8, 8>,
+    /// Stored energy of the element.
+    pub stored_energy: f64,
+    /// Viscous dissipation of the element in this step.
+    pub dissipation: f64,
+}
+
+/// A failed point evaluation with the integration point (4 = element-level volumetric part).
+pub type PointFailure = (usize, ConstitutiveError);
+
+const GAUSS: f64 = 0.577_350_269_189_625_8;
+const XI: [f64; 4] = [-1.0, 1.0, 1.0, -1.0];
+const ETA: [f64; 4] = [-1.0, -1.0, 1.0, 1.0];
+
+/// Shape-function gradients in the reference configuration at `(ξ, η)` and `det J0`.
+fn reference_gradients(coords: &[[f64; 2]; 4], xi: f64, eta: f64) -> ([[f64; 2]; 4], f64) {
+    let mut dn = [[0.0; 2]; 4];
+    for a in 0..4 {
+        dn[a] = [0.25 * XI[a] * (1.0 + ETA[a] * eta), 0.25 * ETA[a] * (1.0 + XI[a] * xi)];
+    }
+    let mut j = Matrix2::zeros();
+    for a in 0..4 {
+        for i in 0..2 {
+            j[(i, 0)] += coords[a][i] * dn[a][0];
+            j[(i, 1)] += coords[a][i] * dn[a][1];
+        }
+    }
+    let det = j.determinant();
+    let jinv = j.try_inverse().unwrap_or_else(Matrix2::zeros);
+    let mut grad = [[0.0; 2]; 4];
+    for a in 0..4 {
+        // dN/dX_J = dN/dξ_k (J^-1)_{kJ}
+        grad[a] = [
+            dn[a][0] * jinv[(0, 0)] + dn[a][1] * jinv[(1, 0)],
+            dn[a][0] * jinv[(0, 1)] + dn[a][1] * jinv[(1, 1)],
+        ];
+    }
+    (grad, det)
+}
+
+/// `B` maps nodal displacements to `vec(F − I)` in the order (11, 12, 21, 22).
+fn b_matrix(grad: &[[f64; 2]; 4]) -> SMatrix<f64, 4, 8> {
+    let mut b = SMatrix::<f64, 4, 8>::zeros();
+    for a in 0..4 {
+        for i in 0..2 {
+            for jj in 0..2 {
+                b[(2 * i + jj, 2 * a + i)] = grad[a][jj];
+            }
+        }
+    }
+    b
+}
+
+/// Gradient of the current area `a(x)` of the quad with respect to its nodal coordinates.
+fn area_gradient(x: &[[f64; 2]; 4]) -> SVector<f64, 8> {
+    let mut g = SVector::<f64, 8>::zeros();
+    for a in 0..4 {
+        let (next, prev) = ((a + 1) % 4, (a + 3) % 4);
+        g[2 * a] = 0.5 * (x[next][1] - x[prev][1]);
+        g[2 * a + 1] = 0.5 * (x[prev][0] - x[next][0]);
+    }
+    g
+}
+
+/// The (constant) Hessian of the quad area: `∂²a/∂x_a∂y_b = ½(δ_{b,a+1} − δ_{b,a−1})`.
+fn area_hessian() -> SMatrix<f64, 8, 8> {
+    let mut h = SMatrix::<f64, 8, 8>::zeros();
+    for a in 0..4 {
+        h[(2 * a, 2 * ((a + 1) % 4) + 1)] += 0.5;
+        h[(2 * a, 2 * ((a + 3) % 4) + 1)] -= 0.5;
+    }
+    let ht = h.transpose();
+    h + ht
+}
+
+fn shoelace(x: &[[f64; 2]; 4]) -> f64 {
+    (0..4)
+        .map(|a| 0.5 * (x[a][0] * x[(a + 1) % 4][1] - x[(a + 1) % 4][0] * x[a][1]))
+        .sum()
+}
+
+/// Residual, tangent and energies of one element.
+///
+/// `history_old`/`history_new` hold `4 · law.history_len()` values (one block per Gauss point).
+/// `want_tangent = false` skips the tangent (left zero).
+#[allow(clippy::too_many_arguments)]
+pub fn q4_element(
+    coords: &[[f64; 2]; 4],
+    u: &[f64; 8],
+    law: &dyn Constitutive,
+    volumetric: Volumetric,
+    dt: f64,
+    history_old: &[f64],
+    history_new: &mut [f64],
+    want_tangent: bool,
+) -> Result<ElementOutput, PointFailure> {
+    let hl = law.history_len();
+    let small = law.kinematics() == Kinematics::Small;
+    let mut out = ElementOutput {
+        residual: SVector::zeros(),
+        tangent: SMatrix::zeros(),
+        stored_energy: 0.0,
+        dissipation: 0.0,
+    };
+    let uv = SVector::<f64, 8>::from_column_slice(u);
+    let mut volume = 0.0;
+    for gp in 0..4 {
+        let (grad, det0) = reference_gradients(coords, GAUSS * XI[gp], GAUSS * ETA[gp]);
+        let b = b_matrix(&grad);
+        let h = b * uv;
+        let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
+        let (ho, hn) = (
+            &history_old[gp * hl..(gp + 1) * hl],
+            &mut history_new[gp * hl..(gp + 1) * hl],
+        );
+        let iso = law.isochoric(&f, dt, ho, hn).map_err(|e| (gp, e))?;
+        let mut p = SVector::<f64, 4>::new(
+            iso.stress[(0, 0)],
+            iso.stress[(0, 1)],
+            iso.stress[(1, 0)],
+            iso.stress[(1, 1)],
+        );
+        let mut a = iso.tangent;
+        let w = det0; // Gauss weights are 1 for the 2×2 rule.
+        volume += w;
+        out.stored_energy += w * iso.stored_energy;
+        out.dissipation += w * iso.dissipation;
+        if volumetric == Volumetric::Full {
+            let (j, dj, d2j) = if small {
+                (
+                    1.0 + h[0] + h[3],
+                    SVector::<f64, 4>::new(1.0, 0.0, 0.0, 1.0),
+                    Matrix4::zeros(),
+                )
+            } else {
+                let mut d2 = Matrix4::zeros();
+                d2[(0, 3)] = 1.0;
+                d2[(3, 0)] = 1.0;
+                d2[(1, 2)] = -1.0;
+                d2[(2, 1)] = -1.0;
+                (
+                    f.determinant(),
+                    SVector::<f64, 4>::new(f[(1, 1)], -f[(1, 0)], -f[(0, 1)], f[(0, 0)]),
+                    d2,
+                )
+            };
+            if !small && j <= 0.0 {
+                return Err((gp, ConstitutiveError::InvertedElement { det_f: j }));
+            }
+            let vol = law.volumetric(j);
+            out.stored_energy += w * vol.energy;
+            p += vol.pressure * dj;
+            a += vol.stiffness * dj * dj.transpose() + vol.pressure * d2j;
+        }
+        out.residual += w * b.transpose() * p;
+        if want_tangent {
+            out.tangent += w * b.transpose() * a * b;
+        }
+    }
+    if volumetric == Volumetric::MeanDilatation {
+        let reference_grad = area_gradient(coords);
+        let (theta, grad, hess) = if small {
+            (1.0 + reference_grad.dot(&uv) / volume, reference_grad, None)
+        } else {
+            let mut x = *coords;
+            for (n, xn) in x.iter_mut().enumerate() {
+                xn[0] += u[2 * n];
+                xn[1] += u[2 * n + 1];
+            }
+            (shoelace(&x) / volume, area_gradient(&x), Some(area_hessian()))
+        };
+        if !small && theta <= 0.0 {
+            return Err((4, ConstitutiveError::InvertedElement { det_f: theta }));
+        }
+        let vol = law.volumetric(theta);
+        out.stored_energy += volume * vol.energy;
+        out.residual += vol.pressure * grad;
+        if want_tangent {
+            out.tangent += (vol.stiffness / volume) * grad * grad.transpose();
+            if let Some(hs) = hess {
+                out.tangent += vol.pressure * hs;
+            }
+        }
+    }
+    if want_tangent {
+        out.tangent = 0.5 * (out.tangent + out.tangent.transpose());
+    }
+    if !out.residual.iter().all(|v| v.is_finite()) {
+        return Err((0, ConstitutiveError::Invalid("non-finite element force".into())));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constitutive::{IsochoricResponse, VolumetricResponse};
+
+    /// Compressible neo-Hookean test law in invariant form, Finite kinematics.
+    struct TestNeoHooke {
+        c10: f64,
+        k: f64,
+    }
+    impl Constitutive for TestNeoHooke {
+        fn name(&self) -> String {
+            "test".into()
+        }
+        fn kinematics(&self) -> Kinematics {
+            Kinematics::Finite
+        }
+        fn isochoric(
+            &self,
+            f: &Matrix2<f64>,
+            _dt: f64,
+            _o: &[f64],
+            _n: &mut [f64],
+        ) -> Result<IsochoricResponse, ConstitutiveError> {
+            // W = c10 (J^{-2/3} (|F|² + 1) − 3)
+            let j = f.determinant();
+            let i1 = f.norm_squared() + 1.0;
+            let fv = SVector::<f64, 4>::new(f[(0, 0)], f[(0, 1)], f[(1, 0)], f[(1, 1)]);
+            let cof = SVector::<f64, 4>::new(f[(1, 1)], -f[(1, 0)], -f[(0, 1)], f[(0, 0)]);
+            let jm = j.powf(-2.0 / 3.0);
+            // dW/dF = c10 (jm 2F − 2/3 jm i1 /J cof)
+            let p = self.c10 * (2.0 * jm * fv - (2.0 / 3.0) * jm * i1 / j * cof);
+            let mut d2j = Matrix4::zeros();
+            d2j[(0, 3)] = 1.0;
+            d2j[(3, 0)] = 1.0;
+            d2j[(1, 2)] = -1.0;
+            d2j[(2, 1)] = -1.0;
+            let djm = -2.0 / 3.0 * jm / j; // d jm / dJ
+            let a = self.c10
+                * (2.0 * jm * Matrix4::identity() + 2.0 * djm * (fv * cof.transpose() + cof * fv.transpose())
+                    - (2.0 / 3.0) * i1 * (djm / j - jm / (j * j)) * cof * cof.transpose()
+                    - (2.0 / 3.0) * jm * i1 / j * d2j);
+            Ok(IsochoricResponse {
+                stress: Matrix2::new(p[0], p[1], p[2], p[3]),
+                tangent: a,
+                stored_energy: self.c10 * (jm * i1 - 3.0),
+                dissipation: 0.0,
+            })
+        }
+        fn volumetric(&self, j: f64) -> VolumetricResponse {
+            VolumetricResponse {
+                energy: 0.5 * self.k * (j - 1.0).powi(2),
+                pressure: self.k * (j - 1.0),
+                stiffness: self.k,
+            }
+        }
+        fn instantaneous_shear_modulus(&self) -> f64 {
+            2.0 * self.c10
+        }
+        fn bulk_modulus(&self) -> f64 {
+            self.k
+        }
+    }
+
+    fn element_energy(
+        coords: &[[f64; 2]; 4],
+        u: &[f64; 8],
+        law: &dyn Constitutive,
+        v: Volumetric,
+    ) -> (f64, ElementOutput) {
+        let out = q4_element(coords, u, law, v, 0.0, &[], &mut [], true).unwrap();
+        (out.stored_energy, out)
+    }
+
+    #[test]
+    fn element_residual_and_tangent_are_derivatives_of_its_energy() {
+        let law = TestNeoHooke { c10: 0.5, k: 200.0 };
+        let coords = [[0.0, 0.0], [1.2, 0.1], [1.1, 0.9], [-0.1, 1.0]];
+        let u = [0.01, -0.02, 0.05, 0.03, -0.04, 0.06, 0.02, -0.03];
+        for v in [Volumetric::MeanDilatation, Volumetric::Full] {
+            let (_, out) = element_energy(&coords, &u, &law, v);
+            let eps = 1e-6;
+            for k in 0..8 {
+                let (mut up, mut um) = (u, u);
+                up[k] += eps;
+                um[k] -= eps;
+                let (ep, op) = element_energy(&coords, &up, &law, v);
+                let (em, om) = element_energy(&coords, &um, &law, v);
+                let fd_r = (ep - em) / (2.0 * eps);
+                assert!(
+                    (fd_r - out.residual[k]).abs() < 1e-6 * (1.0 + out.residual[k].abs()),
+                    "{v:?} r[{k}]"
+                );
+                for l in 0..8 {
+                    let fd_k = (op.residual[l] - om.residual[l]) / (2.0 * eps);
+                    let scale = out.tangent.abs().max();
+                    assert!((fd_k - out.tangent[(l, k)]).abs() < 1e-6 * scale, "{v:?} K[{l},{k}]");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rigid_rotation_gives_no_force() {
+        let law = TestNeoHooke { c10: 0.5, k: 1e3 };
+        let coords = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let mut u = [0.0; 8];
+        for a in 0..4 {
+            let [x, y] = coords[a];
+            u[2 * a] = c * x - s * y - x + 0.7;
+            u[2 * a + 1] = s * x + c * y - y - 0.2;
+        }
+        let out = q4_element(&coords, &u, &law, Volumetric::MeanDilatation, 0.0, &[], &mut [], false).unwrap();
+        assert!(out.residual.norm() < 1e-12, "{}", out.residual.norm());
+    }
+
+    #[test]
+    fn inverted_element_is_an_error() {
+        let law = TestNeoHooke { c10: 0.5, k: 1e3 };
+        let coords = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let u = [0.0, 0.0, 0.0, 0.0, 0.0, -2.0, 0.0, -2.0];
+        assert!(q4_element(&coords, &u, &law, Volumetric::MeanDilatation, 0.0, &[], &mut [], false).is_err());
+    }
+}

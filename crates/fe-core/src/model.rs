@@ -1,0 +1,422 @@
+//! The periodic rubber cell as a nonlinear system: global assembly of the element kernels,
+//! the node-to-rigid-surface contact and the top load.
+//!
+//! Residual convention: `R(u) = f_int(u) − f_contact(u) − f_ext`, with `f_ext` the downward
+//! total load `P` on the shared top unknown; the tangent is `∂R/∂u` (symmetric).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::constitutive::Constitutive;
+use crate::contact_geometry::{project, Placement};
+use crate::contact_law::ContactLaw;
+use crate::dofs::{DofMap, TopCondition};
+use crate::element::{q4_element, ElementOutput, Volumetric};
+use crate::error::FeError;
+use crate::mesh::CellMesh;
+use crate::rough_surface::RoughSurface;
+use crate::sparse::CscMatrix;
+
+/// How local degrees of freedom scatter into the global system.
+#[derive(Debug, Clone)]
+struct Scatter {
+    /// Global unknowns touched.
+    globals: Vec<usize>,
+    /// `T[local][g]` (row-major, `n_local × globals.len()`).
+    weights: Vec<f64>,
+    /// Position in the CSC values of (globals[i], globals[j]), row-major.
+    positions: Vec<usize>,
+}
+
+impl Scatter {
+    fn new(locals: &[&Vec<(usize, f64)>]) -> Self {
+        let mut globals: Vec<usize> = locals.iter().flat_map(|c| c.iter().map(|&(d, _)| d)).collect();
+        globals.sort_unstable();
+        globals.dedup();
+        let ng = globals.len();
+        let mut weights = vec![0.0; locals.len() * ng];
+        for (l, comb) in locals.iter().enumerate() {
+            for &(d, w) in comb.iter() {
+                let g = globals.binary_search(&d).unwrap_or(0);
+                weights[l * ng + g] += w;
+            }
+        }
+        Self {
+            globals,
+            weights,
+            positions: Vec::new(),
+        }
+    }
+
+    fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.globals
+            .iter()
+            .flat_map(move |&r| self.globals.iter().map(move |&c| (r, c)))
+    }
+
+    fn locate(&mut self, m: &CscMatrix) {
+        let g = &self.globals;
+        self.positions = g
+            .iter()
+            .flat_map(|&r| g.iter().map(move |&c| m.position(r, c).unwrap_or(0)))
+            .collect();
+    }
+
+    /// Local values `x_l = Σ_g T[l][g] u[g]`.
+    fn gather(&self, u: &[f64], out: &mut [f64]) {
+        let ng = self.globals.len();
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = (0..ng).map(|g| self.weights[l * ng + g] * u[self.globals[g]]).sum();
+        }
+    }
+
+    /// `R += Tᵀ r`, `K += Tᵀ k T` (k is `nl × nl`, row-major).
+    fn add(&self, r: &[f64], k: Option<&[f64]>, residual: &mut [f64], matrix: Option<&mut CscMatrix>) {
+        let ng = self.globals.len();
+        let nl = r.len();
+        for g in 0..ng {
+            residual[self.globals[g]] += (0..nl).map(|l| self.weights[l * ng + g] * r[l]).sum::<f64>();
+        }
+        if let (Some(k), Some(m)) = (k, matrix) {
+            // kt = k T (nl × ng), then Tᵀ kt.
+            let mut kt = [0.0; 8 * 16];
+            for l in 0..nl {
+                for g in 0..ng {
+                    kt[l * ng + g] = (0..nl).map(|q| k[l * nl + q] * self.weights[q * ng + g]).sum();
+                }
+            }
+            for gi in 0..ng {
+                for gj in 0..ng {
+                    let v: f64 = (0..nl).map(|l| self.weights[l * ng + gi] * kt[l * ng + gj]).sum();
+                    m.values[self.positions[gi * ng + gj]] += v;
+                }
+            }
+        }
+    }
+}
+
+/// Contact state of one face node at the current iterate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactNode {
+    /// Reference x, µm.
+    pub x_ref: f64,
+    /// Current position, µm.
+    pub position: [f64; 2],
+    /// Signed normal gap, µm.
+    pub gap: f64,
+    /// Contact pressure, MPa.
+    pub pressure: f64,
+    /// Force on the rubber from the surface, µm·MPa.
+    pub force: [f64; 2],
+    /// x of the closest point on the surface, µm.
+    pub x_surface: f64,
+    /// Tributary length, µm.
+    pub tributary: f64,
+}
+
+/// Energies and forces of an evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Evaluation {
+    /// Stored strain energy, µm²·MPa.
+    pub stored_energy: f64,
+    /// Viscous dissipation of the step, µm²·MPa.
+    pub dissipation: f64,
+    /// Total contact force on the rubber, µm·MPa.
+    pub contact_force: [f64; 2],
+}
+
+/// Everything the cell model is built from.
+pub struct CellParts {
+    /// The mesh.
+    pub mesh: CellMesh,
+    /// The rubber.
+    pub law: Box<dyn Constitutive>,
+    /// The contact law (None: no contact, loads only).
+    pub contact: Option<Box<dyn ContactLaw>>,
+    /// The rigid surface.
+    pub surface: Box<dyn RoughSurface>,
+    /// Volumetric integration.
+    pub volumetric: Volumetric,
+    /// Top boundary condition.
+    pub top: TopCondition,
+}
+
+/// The assembled periodic cell.
+pub struct CellModel {
+    /// Mesh.
+    pub mesh: CellMesh,
+    /// Degrees of freedom.
+    pub dofs: DofMap,
+    /// Material law.
+    pub law: Box<dyn Constitutive>,
+    /// Contact law.
+    pub contact: Option<Box<dyn ContactLaw>>,
+    /// Rigid surface.
+    pub surface: Box<dyn RoughSurface>,
+    /// Where the surface sits.
+    pub placement: Placement,
+    /// Total downward load on the top, µm·MPa (N/m).
+    pub load: f64,
+    /// Nodal forces on the contact face (µm·MPa), aligned with `mesh.bottom` (a test load).
+    pub face_forces: Option<Vec<[f64; 2]>>,
+    /// Time step of the current increment, s.
+    pub dt: f64,
+    /// Per face node, the augmented-Lagrange multiplier, MPa.
+    pub multipliers: Vec<f64>,
+    /// Seconds spent assembling.
+    pub assembly_seconds: f64,
+    volumetric: Volumetric,
+    element_scatter: Vec<Scatter>,
+    node_scatter: Vec<Scatter>,
+    tributary: Vec<f64>,
+    pattern: CscMatrix,
+    history_len: usize,
+    history_committed: Vec<f64>,
+    history_trial: Vec<f64>,
+}
+
+impl CellModel {
+    /// Numbers the unknowns and builds the sparsity pattern.
+    pub fn new(parts: CellParts) -> Result<Self, FeError> {
+        let CellParts {
+            mesh,
+            law,
+            contact,
+            surface,
+            volumetric,
+            top,
+        } = parts;
+        if (surface.period() - mesh.width).abs() > 1e-9 * mesh.width {
+            return Err(FeError::Invalid(format!(
+                "cell width {} µm differs from the surface period {} µm",
+                mesh.width,
+                surface.period()
+            )));
+        }
+        let dofs = DofMap::new(&mesh, top)?;
+        let mut element_scatter: Vec<Scatter> = mesh
+            .elements
+            .iter()
+            .map(|e| {
+                let locals: Vec<&Vec<(usize, f64)>> = e
+                    .nodes
+                    .iter()
+                    .flat_map(|&n| [&dofs.node_dofs[n][0], &dofs.node_dofs[n][1]])
+                    .collect();
+                Scatter::new(&locals)
+            })
+            .collect();
+        let mut node_scatter: Vec<Scatter> = mesh
+            .bottom
+            .iter()
+            .map(|&n| Scatter::new(&[&dofs.node_dofs[n][0], &dofs.node_dofs[n][1]]))
+            .collect();
+        let mut pairs: Vec<(usize, usize)> = element_scatter.iter().flat_map(|s| s.pairs()).collect();
+        pairs.extend(node_scatter.iter().flat_map(|s| s.pairs()));
+        pairs.extend((0..dofs.n_free).map(|i| (i, i)));
+        let pattern = CscMatrix::from_pattern(dofs.n_free, &pairs);
+        element_scatter.iter_mut().for_each(|s| s.locate(&pattern));
+        node_scatter.iter_mut().for_each(|s| s.locate(&pattern));
+        let history_len = 4 * law.history_len();
+        let slot = history_len.max(1);
+        let mut history_committed = vec![0.0; slot * mesh.elements.len()];
+        if history_len > 0 {
+            for chunk in history_committed.chunks_mut(slot) {
+                for gp in 0..4 {
+                    law.init_history(&mut chunk[gp * law.history_len()..(gp + 1) * law.history_len()]);
+                }
+            }
+        }
+        let history_trial = history_committed.clone();
+        let tributary = mesh.bottom_tributary_lengths();
+        let placement = Placement {
+            shift: 0.0,
+            lift: surface.max_height(),
+        };
+        let n_face = mesh.bottom.len();
+        Ok(Self {
+            mesh,
+            dofs,
+            law,
+            contact,
+            surface,
+            placement,
+            load: 0.0,
+            face_forces: None,
+            dt: 0.0,
+            multipliers: vec![0.0; n_face],
+            assembly_seconds: 0.0,
+            volumetric,
+            element_scatter,
+            node_scatter,
+            tributary,
+            pattern,
+            history_len,
+            history_committed,
+            history_trial,
+        })
+    }
+
+    /// An empty matrix with the model's (fixed) sparsity pattern.
+    pub fn matrix(&self) -> CscMatrix {
+        self.pattern.clone()
+    }
+
+    /// Number of free unknowns.
+    pub fn size(&self) -> usize {
+        self.dofs.n_free
+    }
+
+    /// Accepts the trial history of the last evaluation as converged.
+    pub fn commit_history(&mut self) {
+        self.history_committed.copy_from_slice(&self.history_trial);
+    }
+
+    /// Residual (and tangent) at `u`; `tangent` must have the model's pattern.
+    pub fn evaluate(
+        &mut self,
+        u: &[f64],
+        residual: &mut [f64],
+        mut tangent: Option<&mut CscMatrix>,
+    ) -> Result<Evaluation, FeError> {
+        let start = Instant::now();
+        residual.iter_mut().for_each(|r| *r = 0.0);
+        if let Some(k) = tangent.as_deref_mut() {
+            k.clear();
+        }
+        let want_tangent = tangent.is_some();
+        let slot = self.history_len.max(1);
+        let hl = self.history_len;
+        let (law, vol, dt) = (self.law.as_ref(), self.volumetric, self.dt);
+        let outputs: Vec<Result<ElementOutput, FeError>> = self
+            .mesh
+            .elements
+            .par_iter()
+            .zip(self.element_scatter.par_iter())
+            .zip(self.history_committed.par_chunks(slot))
+            .zip(self.history_trial.par_chunks_mut(slot))
+            .enumerate()
+            .map(|(e, (((el, sc), h_old), h_new))| {
+                let mut ul = [0.0; 8];
+                sc.gather(u, &mut ul);
+                q4_element(
+                    &el.coords,
+                    &ul,
+                    law,
+                    vol,
+                    dt,
+                    &h_old[..hl],
+                    &mut h_new[..hl],
+                    want_tangent,
+                )
+                .map_err(|(point, source)| FeError::Constitutive {
+                    element: e,
+                    point,
+                    source,
+                })
+            })
+            .collect();
+        let mut eval = Evaluation::default();
+        for (out, sc) in outputs.into_iter().zip(&self.element_scatter) {
+            let out = out?;
+            eval.stored_energy += out.stored_energy;
+            eval.dissipation += out.dissipation;
+            let k = out.tangent.transpose(); // column-major storage → row-major slice
+            sc.add(
+                out.residual.as_slice(),
+                Some(k.as_slice()),
+                residual,
+                tangent.as_deref_mut(),
+            );
+        }
+        if let Some(c) = self.contact.as_deref() {
+            for (i, state) in self.contact_nodes_with(u, c).into_iter().enumerate() {
+                eval.contact_force[0] += state.0.force[0];
+                eval.contact_force[1] += state.0.force[1];
+                let k = want_tangent.then_some(&state.1[..]);
+                self.node_scatter[i].add(
+                    &[-state.0.force[0], -state.0.force[1]],
+                    k,
+                    residual,
+                    tangent.as_deref_mut(),
+                );
+            }
+        }
+        if let Some(ff) = &self.face_forces {
+            for (i, f) in ff.iter().enumerate() {
+                self.node_scatter[i].add(&[-f[0], -f[1]], None, residual, None);
+            }
+        }
+        if let Some(t) = self.dofs.top_vertical {
+            residual[t] += self.load;
+        }
+        self.assembly_seconds += start.elapsed().as_secs_f64();
+        Ok(eval)
+    }
+
+    /// Contact state of every face node at `u` with its 2×2 tangent (row-major).
+    fn contact_nodes_with(&self, u: &[f64], law: &dyn ContactLaw) -> Vec<(ContactNode, [f64; 4])> {
+        self.mesh
+            .bottom
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| {
+                let mut d = [0.0; 2];
+                self.node_scatter[i].gather(u, &mut d);
+                let [x0, y0] = self.mesh.nodes[n];
+                let (x, y) = (x0 + d[0], y0 + d[1]);
+                let p = project(self.surface.as_ref(), self.placement, x, y);
+                let resp = law.normal(p.gap, self.multipliers[i]);
+                let l = self.tributary[i];
+                let (nv, t) = (p.normal, p.tangent);
+                let force = [resp.pressure * l * nv[0], resp.pressure * l * nv[1]];
+                let mut k = [0.0; 4];
+                for a in 0..2 {
+                    for b in 0..2 {
+                        k[2 * a + b] =
+                            l * (resp.stiffness * nv[a] * nv[b] - resp.pressure * p.curvature_factor * t[a] * t[b]);
+                    }
+                }
+                let node = ContactNode {
+                    x_ref: x0,
+                    position: [x, y],
+                    gap: p.gap,
+                    pressure: resp.pressure,
+                    force,
+                    x_surface: p.x_surface,
+                    tributary: l,
+                };
+                (node, k)
+            })
+            .collect()
+    }
+
+    /// Contact state of the face nodes at `u` (empty without a contact law).
+    pub fn contact_nodes(&self, u: &[f64]) -> Vec<ContactNode> {
+        match self.contact.as_deref() {
+            Some(c) => self.contact_nodes_with(u, c).into_iter().map(|s| s.0).collect(),
+            None => Vec::new(),
+        }
+    }
+
+    /// Augmented-Lagrange update of the multipliers from the gaps at `u`; returns the largest
+    /// penetration (µm, ≥ 0) before the update.
+    pub fn augment(&mut self, u: &[f64]) -> f64 {
+        let Some(c) = self.contact.as_deref() else { return 0.0 };
+        let nodes = self.contact_nodes_with(u, c);
+        let mut max_pen: f64 = 0.0;
+        for (i, (n, _)) in nodes.iter().enumerate() {
+            max_pen = max_pen.max(-n.gap);
+            self.multipliers[i] = c.augmented_multiplier(n.gap, self.multipliers[i]);
+        }
+        max_pen
+    }
+
+    /// Displacement of every node, µm.
+    pub fn nodal_displacements(&self, u: &[f64]) -> Vec<[f64; 2]> {
+        (0..self.mesh.nodes.len())
+            .map(|n| [self.dofs.value(n, 0, u), self.dofs.value(n, 1, u)])
+            .collect()
+    }
+}

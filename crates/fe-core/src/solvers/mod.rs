@@ -1,0 +1,91 @@
+//! `LinearSolver` adapters: faer's supernodal sparse LDLᵀ (direct, the default) and a
+//! Jacobi-preconditioned conjugate-gradient solver on sprs matrices (iterative).
+
+mod faer_ldlt;
+mod sprs_pcg;
+
+pub use faer_ldlt::FaerLdlt;
+pub use sprs_pcg::SprsPcg;
+
+use crate::sparse::CscMatrix;
+
+/// Relative residual ‖b − A x‖ / ‖b‖.
+pub fn relative_residual(a: &CscMatrix, b: &[f64], x: &[f64]) -> f64 {
+    let mut ax = vec![0.0; a.n];
+    a.mul_vec(x, &mut ax);
+    let num: f64 = ax.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum();
+    let den: f64 = b.iter().map(|q| q * q).sum();
+    if den > 0.0 {
+        (num / den).sqrt()
+    } else {
+        num.sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear_solver::LinearSolver;
+
+    /// 1D Laplacian with a Dirichlet-like diagonal shift: SPD, tridiagonal.
+    fn laplacian(n: usize, shift: f64) -> CscMatrix {
+        let mut pairs = Vec::new();
+        for i in 0..n {
+            pairs.push((i, i));
+            if i > 0 {
+                pairs.push((i - 1, i));
+                pairs.push((i, i - 1));
+            }
+        }
+        let mut a = CscMatrix::from_pattern(n, &pairs);
+        for i in 0..n {
+            let k = a.position(i, i).unwrap();
+            a.values[k] = 2.0 + shift;
+            if i > 0 {
+                let k = a.position(i - 1, i).unwrap();
+                a.values[k] = -1.0;
+                let k = a.position(i, i - 1).unwrap();
+                a.values[k] = -1.0;
+            }
+        }
+        a
+    }
+
+    fn check_solver(solver: &mut dyn LinearSolver, tol: f64) {
+        let n = 200;
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).sin()).collect();
+        for shift in [0.01, 1.0] {
+            let a = laplacian(n, shift);
+            solver.factorize(&a).unwrap();
+            let mut x = vec![0.0; n];
+            solver.solve(&b, &mut x).unwrap();
+            let r = relative_residual(&a, &b, &x);
+            assert!(r < tol, "{}: residual {r}", solver.name());
+        }
+    }
+
+    #[test]
+    fn faer_ldlt_works() {
+        check_solver(&mut FaerLdlt::default(), 1e-12);
+    }
+
+    #[test]
+    fn sprs_pcg_works() {
+        check_solver(&mut SprsPcg::new(1e-10, 10_000), 1e-9);
+    }
+
+    #[test]
+    fn solvers_handle_errors() {
+        let mut s = FaerLdlt::default();
+        let mut x = vec![0.0; 3];
+        assert!(s.solve(&[1.0, 2.0, 3.0], &mut x).is_err());
+        let mut p = SprsPcg::new(1e-14, 2);
+        let a = laplacian(100, 0.0);
+        p.factorize(&a).unwrap();
+        let mut x = vec![0.0; 100];
+        assert!(matches!(
+            p.solve(&vec![1.0; 100], &mut x),
+            Err(crate::SolverError::NotConverged { .. })
+        ));
+    }
+}
