@@ -1,1 +1,17 @@
-//! app
+//! # hysfric (app) — the one place that wires a scene into concrete adapters
+//!
+//! `Scene` (RON) → [`wiring`] (material, contact law, surface, solver adapters) →
+//! [`simulation::Simulation`] (mesh, indentation) → [`output`] (`summary.json`,
+//! `contact_pressure.csv`). Unit conversions happen here and only here: scenes are in µm, MPa,
+//! mm/s, °C; the core works in µm–MPa–s.
+
+pub mod error;
+pub mod output;
+pub mod overrides;
+pub mod scene;
+pub mod simulation;
+pub mod wiring;
+
+pub use error::AppError;
+pub use scene::Scene;
+pub use simulation::{RunSummary, Simulation};

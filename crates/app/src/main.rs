@@ -1,1 +1,167 @@
-fn main() {}
+//! The `hysfric` command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use hysfric::output::{human_summary, write_run};
+use hysfric::{AppError, Scene, Simulation};
+
+/// hysfric — finite-element prediction of the hysteretic part of rubber friction.
+///
+/// A 2D plane-strain periodic cell of rubber is pressed onto a rigid rough surface. Scenes are
+/// RON files (see README.md, "Scene file"); every key except `surface` and `material` has a
+/// default. Units: µm, MPa, s, mm/s, °C.
+#[derive(Parser)]
+#[command(name = "hysfric", version, about, long_about)]
+struct Cli {
+    /// Log progress (-v: info, -vv: every Newton iteration) to stderr.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene (or, without one, the built-in default scene) and write its results.
+    ///
+    /// Writes DIR/summary.json and DIR/contact_pressure.csv and prints a short summary.
+    Run {
+        /// Scene file (RON). Omit it to run the built-in default scene.
+        scene: Option<PathBuf>,
+        /// Output directory [default: out/<scene name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a scene key with a RON value, e.g. --set loading.pressure_mpa=0.3
+        /// or --set 'surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)'. Repeatable.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// Validate a scene and print the model it would build (DOFs, elements, surface, material).
+    Check {
+        /// Scene file (RON). Omit it to check the built-in default scene.
+        scene: Option<PathBuf>,
+        /// Override a scene key (as for `run`).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// Time a scene: run it several times and print the median time and its split.
+    Bench {
+        /// Scene file (RON). Omit it to time the built-in default scene.
+        scene: Option<PathBuf>,
+        /// Number of runs.
+        #[arg(long, default_value_t = 5)]
+        repeat: usize,
+        /// Override a scene key (as for `run`).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+}
+
+fn load(scene: &Option<PathBuf>, overrides: &[String]) -> Result<Scene, AppError> {
+    match scene {
+        Some(path) => Scene::load(path, overrides),
+        None => Scene::default_scene(overrides),
+    }
+}
+
+fn run(cli: Cli) -> Result<(), AppError> {
+    match cli.command {
+        Command::Run { scene, out, overrides } => {
+            let s = load(&scene, &overrides)?;
+            let name = scene
+                .as_ref()
+                .and_then(|p| p.file_stem())
+                .map_or("default".into(), |n| n.to_string_lossy().to_string());
+            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name));
+            let result = Simulation::new(s)?.run()?;
+            write_run(&dir, &result)?;
+            print!("{}", human_summary(&result));
+            println!(
+                "written   {}/summary.json, {}/contact_pressure.csv",
+                dir.display(),
+                dir.display()
+            );
+        }
+        Command::Check { scene, overrides } => {
+            let s = load(&scene, &overrides)?;
+            let sim = Simulation::new(s.clone())?;
+            let m = sim.model();
+            println!("scene is valid");
+            println!("surface   {}", m.surface.describe());
+            println!("material  {}", m.law.name());
+            println!("contact   {}", m.contact.as_ref().map_or("none".into(), |c| c.name()));
+            println!("solver    {}", sim.solver_name());
+            println!(
+                "mesh      {} elements, {} nodes ({} hanging), {} layers, contact element {:.4} µm, max aspect {:.2}",
+                m.mesh.elements.len(),
+                m.mesh.nodes.len(),
+                m.mesh.hanging.len(),
+                m.mesh.layers,
+                m.mesh.contact_size,
+                m.mesh.max_aspect_ratio()
+            );
+            println!("unknowns  {} DOFs", m.size());
+            println!(
+                "loading   p = {} MPa, v = {} mm/s, T = {} °C",
+                s.loading.pressure_mpa, s.loading.speed_mm_s, s.temperature_c
+            );
+        }
+        Command::Bench {
+            scene,
+            repeat,
+            overrides,
+        } => {
+            let s = load(&scene, &overrides)?;
+            let mut walls = Vec::new();
+            let mut last = None;
+            for _ in 0..repeat.max(1) {
+                let t = Instant::now();
+                let r = Simulation::new(s.clone())?.run()?;
+                walls.push(t.elapsed().as_secs_f64());
+                last = Some(r);
+            }
+            walls.sort_by(f64::total_cmp);
+            if let Some(r) = last {
+                let t = r.summary.timings;
+                println!(
+                    "{} runs: median {:.4} s, min {:.4} s, max {:.4} s; {} DOFs, {} Newton iterations; last run: mesh {:.4}, assembly {:.4}, factorisation {:.4}, solve {:.4} s",
+                    walls.len(),
+                    walls[walls.len() / 2],
+                    walls[0],
+                    walls[walls.len() - 1],
+                    r.summary.dofs,
+                    r.summary.newton_iterations,
+                    t.mesh_s,
+                    t.assembly_s,
+                    t.factorisation_s,
+                    t.solve_s
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let level = match cli.verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| level.into());
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -23,3 +23,6 @@ pub use penalty::Penalty;
 pub fn default_stiffness(factor: f64, plane_strain_modulus: f64, element_size: f64) -> f64 {
     factor * plane_strain_modulus / element_size
 }
+
+pub mod spec;
+pub use spec::ContactSpec;

@@ -33,6 +33,17 @@ pub trait ContactLaw: Send + Sync {
     fn name(&self) -> String;
     /// Pressure and stiffness at gap `gap` with multiplier `multiplier`.
     fn normal(&self, gap: f64, multiplier: f64) -> NormalResponse;
+    /// Contact potential per unit length (µm·MPa), whose derivative in the gap is `−p`:
+    /// `⟨λ − ε g⟩²/(2ε)` for penalty (λ = 0) and augmented-Lagrange laws, which is what the
+    /// default computes from [`ContactLaw::normal`]. Used by the energy line search.
+    fn potential(&self, gap: f64, multiplier: f64) -> f64 {
+        let r = self.normal(gap, multiplier);
+        if r.stiffness > 0.0 {
+            0.5 * r.pressure * r.pressure / r.stiffness
+        } else {
+            0.0
+        }
+    }
     /// The multiplier after a converged solve (augmented Lagrange: `⟨λ − ε g⟩`). Penalty: 0.
     fn augmented_multiplier(&self, _gap: f64, _multiplier: f64) -> f64 {
         0.0

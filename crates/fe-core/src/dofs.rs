@@ -62,6 +62,7 @@ impl DofMap {
             if h.masters.iter().any(|&m| is_hanging[m]) {
                 return Err(FeError::Mesh(format!("hanging node {} has a hanging master", h.node)));
             }
+            #[allow(clippy::needless_range_loop)] // c indexes two different nodes' components
             for c in 0..2 {
                 let mut comb: Combination = Vec::new();
                 for &m in &h.masters {

@@ -118,13 +118,73 @@ fn shoelace(x: &[[f64; 2]; 4]) -> f64 {
         .sum()
 }
 
-/// Residual, tangent and energies of one element.
+/// Reference geometry of an element, computed once per mesh: the four `B` matrices and
+/// `det J0` at the Gauss points, the reference area and its gradient.
+#[derive(Debug, Clone, Copy)]
+pub struct ElementGeometry {
+    /// `B` at each Gauss point.
+    pub b: [SMatrix<f64, 4, 8>; 4],
+    /// `det J0` (= Gauss weight × Jacobian; the 2×2 rule has unit weights).
+    pub det: [f64; 4],
+    /// Reference area V, µm².
+    pub volume: f64,
+    /// `∂a/∂x` at the reference configuration.
+    pub area_gradient: SVector<f64, 8>,
+    /// Reference coordinates.
+    pub coords: [[f64; 2]; 4],
+}
+
+impl ElementGeometry {
+    /// Geometry of the quad with reference coordinates `coords`.
+    pub fn new(coords: &[[f64; 2]; 4]) -> Self {
+        let mut b = [SMatrix::<f64, 4, 8>::zeros(); 4];
+        let mut det = [0.0; 4];
+        for gp in 0..4 {
+            let (grad, d) = reference_gradients(coords, GAUSS * XI[gp], GAUSS * ETA[gp]);
+            b[gp] = b_matrix(&grad);
+            det[gp] = d;
+        }
+        Self {
+            b,
+            det,
+            volume: det.iter().sum(),
+            area_gradient: area_gradient(coords),
+            coords: *coords,
+        }
+    }
+}
+
+/// Residual, tangent and energies of one element (computing its geometry on the fly).
 ///
 /// `history_old`/`history_new` hold `4 · law.history_len()` values (one block per Gauss point).
 /// `want_tangent = false` skips the tangent (left zero).
 #[allow(clippy::too_many_arguments)]
 pub fn q4_element(
     coords: &[[f64; 2]; 4],
+    u: &[f64; 8],
+    law: &dyn Constitutive,
+    volumetric: Volumetric,
+    dt: f64,
+    history_old: &[f64],
+    history_new: &mut [f64],
+    want_tangent: bool,
+) -> Result<ElementOutput, PointFailure> {
+    q4_element_with(
+        &ElementGeometry::new(coords),
+        u,
+        law,
+        volumetric,
+        dt,
+        history_old,
+        history_new,
+        want_tangent,
+    )
+}
+
+/// Residual, tangent and energies of one element with precomputed geometry.
+#[allow(clippy::too_many_arguments)]
+pub fn q4_element_with(
+    geometry: &ElementGeometry,
     u: &[f64; 8],
     law: &dyn Constitutive,
     volumetric: Volumetric,
@@ -142,10 +202,10 @@ pub fn q4_element(
         dissipation: 0.0,
     };
     let uv = SVector::<f64, 8>::from_column_slice(u);
-    let mut volume = 0.0;
+    let coords = &geometry.coords;
+    let volume = geometry.volume;
     for gp in 0..4 {
-        let (grad, det0) = reference_gradients(coords, GAUSS * XI[gp], GAUSS * ETA[gp]);
-        let b = b_matrix(&grad);
+        let (b, det0) = (&geometry.b[gp], geometry.det[gp]);
         let h = b * uv;
         let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
         let (ho, hn) = (
@@ -161,7 +221,6 @@ pub fn q4_element(
         );
         let mut a = iso.tangent;
         let w = det0; // Gauss weights are 1 for the 2×2 rule.
-        volume += w;
         out.stored_energy += w * iso.stored_energy;
         out.dissipation += w * iso.dissipation;
         if volumetric == Volumetric::Full {
@@ -197,7 +256,7 @@ pub fn q4_element(
         }
     }
     if volumetric == Volumetric::MeanDilatation {
-        let reference_grad = area_gradient(coords);
+        let reference_grad = geometry.area_gradient;
         let (theta, grad, hess) = if small {
             (1.0 + reference_grad.dot(&uv) / volume, reference_grad, None)
         } else {

@@ -1,6 +1,8 @@
 //! Static indentation: press the cell onto the rigid surface until the top carries the mean
 //! pressure `p` (total load `P = p·W`).
 //!
+//! 0. **Direct attempt**: the full load from a rigid translation by the estimated depth; if
+//!    Newton converges within a few iterations, that is the answer.
 //! 1. **Find contact** (displacement control): the top is lowered by a trial depth δ, with the
 //!    whole block translated rigidly as the initial guess; δ is halved while the reaction
 //!    exceeds `P` and doubled while nothing touches. A force-controlled start would be singular:
@@ -8,20 +10,27 @@
 //! 2. **Load** (force control): the load factor goes from the reaction found to 1 in
 //!    increments that grow after easy steps and are halved (cut-back) after a failed one.
 //! 3. **Augment** (augmented Lagrange only): Uzawa updates of the contact multipliers, each
-//!    followed by a Newton solve, until the largest penetration meets the law's tolerance.
+//!    followed by a Newton solve, until the largest penetration meets the law's tolerance and
+//!    the multipliers change by less than [`MULTIPLIER_TOLERANCE`].
 
 use crate::error::FeError;
 use crate::linear_solver::LinearSolver;
 use crate::model::CellModel;
 use crate::newton::{self, Converged, NewtonSettings};
+use crate::sparse::CscMatrix;
+
+/// Relative change of the contact multipliers below which the Uzawa loop has settled.
+pub const MULTIPLIER_TOLERANCE: f64 = 1e-3;
 
 /// Load-stepping settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IndentationSettings {
-    /// Increments planned for the force-controlled phase (default 2).
+    /// Increments planned for the force-controlled phase (default 4).
     pub initial_increments: usize,
     /// Cut-backs allowed before giving up (default 12).
     pub max_cutbacks: usize,
+    /// Newton iterations allowed for the direct attempt at the full load (default 8; 0 = skip).
+    pub direct_attempt_iterations: usize,
     /// Relative residual tolerance, scaled by the total load (default 1e-8).
     pub relative_tolerance: f64,
     /// Newton settings (tolerances are overwritten from the load and mesh scales).
@@ -31,8 +40,9 @@ pub struct IndentationSettings {
 impl Default for IndentationSettings {
     fn default() -> Self {
         Self {
-            initial_increments: 2,
+            initial_increments: 4,
             max_cutbacks: 12,
+            direct_attempt_iterations: 8,
             relative_tolerance: 1e-8,
             newton: NewtonSettings::default(),
         }
@@ -99,7 +109,32 @@ pub fn indent(
     let (g, k) = (model.law.instantaneous_shear_modulus(), model.law.bulk_modulus());
     let column = pressure * model.mesh.height / (k + 4.0 * g / 3.0);
     let westergaard = 2.0 * pressure * model.mesh.width / (std::f64::consts::PI * model.law.plane_strain_modulus());
-    let mut delta = 0.2 * (column + westergaard.min(model.surface.peak_to_valley()));
+    let estimate = column + westergaard.min(model.surface.peak_to_valley());
+
+    // 0. Direct attempt: the full load from the rigid translation by the estimated depth. The
+    //    energy line search keeps each step a descent step; when it fails (within a few
+    //    iterations), the stepped procedure below starts afresh.
+    if settings.direct_attempt_iterations > 0 {
+        let mut u = vec![0.0; n];
+        rigid_translation(model, &mut u, -estimate);
+        model.load = total;
+        let mut direct = ns;
+        direct.max_iterations = settings.direct_attempt_iterations;
+        match newton::solve(model, solver, &mut matrix, &mut u, &[], &direct) {
+            Ok(c) => {
+                report.add(&c);
+                report.steps = 1;
+                model.commit_history();
+                return finish(model, solver, &mut matrix, u, report, &ns, assembly_before);
+            }
+            Err(e) => {
+                report.newton_iterations += settings.direct_attempt_iterations;
+                tracing::debug!(error = %e, "direct attempt failed, stepping the load");
+            }
+        }
+    }
+
+    let mut delta = 0.02 * estimate;
     model.load = 0.0;
     let mut u = vec![0.0; n];
     let mut reaction = 0.0;
@@ -171,33 +206,51 @@ pub fn indent(
         }
     }
 
-    // 3. Augmented Lagrange: Uzawa loops until the penetration meets the tolerance.
+    finish(model, solver, &mut matrix, u, report, &ns, assembly_before)
+}
+
+/// Augmented-Lagrange loops (if the law augments) and the final report.
+fn finish(
+    model: &mut CellModel,
+    solver: &mut dyn LinearSolver,
+    matrix: &mut CscMatrix,
+    mut u: Vec<f64>,
+    mut report: IndentationReport,
+    ns: &NewtonSettings,
+    assembly_before: f64,
+) -> Result<(Vec<f64>, IndentationReport), FeError> {
+    // 3. Augmented Lagrange: Uzawa loops until the penetration meets the tolerance and the
+    //    multipliers have settled (relative change below MULTIPLIER_TOLERANCE), so that the
+    //    answer does not depend on the penalty.
     report.max_penetration = max_penetration(model, &u);
-    if let Some(c) = model.contact.as_deref() {
-        if let Some(tol) = c.penetration_tolerance() {
-            let max_aug = c.max_augmentations();
-            while report.max_penetration > tol && report.augmentations < max_aug {
-                model.augment(&u);
-                let conv = newton::solve(model, solver, &mut matrix, &mut u, &[], &ns)?;
-                report.add(&conv);
-                report.augmentations += 1;
-                report.max_penetration = max_penetration(model, &u);
-            }
-            model.commit_history();
-            if report.max_penetration > tol {
+    if let Some(tol) = model.contact.as_deref().and_then(|c| c.penetration_tolerance()) {
+        let max_aug = model.contact.as_deref().map_or(0, |c| c.max_augmentations());
+        loop {
+            if report.augmentations >= max_aug {
                 tracing::warn!(
                     penetration = report.max_penetration,
                     tolerance = tol,
-                    "augmented Lagrange stopped at its loop limit before meeting the gap tolerance"
+                    "augmented Lagrange stopped at its loop limit"
                 );
+                break;
+            }
+            let (_, change) = model.augment(&u);
+            let conv = newton::solve(model, solver, matrix, &mut u, &[], ns)?;
+            report.add(&conv);
+            report.augmentations += 1;
+            report.max_penetration = max_penetration(model, &u);
+            if report.max_penetration <= tol && change <= MULTIPLIER_TOLERANCE {
+                break;
             }
         }
+        model.commit_history();
     }
-    report.top_displacement = u[top];
+    if let Some(top) = model.dofs.top_vertical {
+        report.top_displacement = u[top];
+    }
     report.assembly_seconds = model.assembly_seconds - assembly_before;
     Ok((u, report))
 }
-
 /// Largest penetration (µm, ≥ 0) over the contact face at `u`.
 pub fn max_penetration(model: &CellModel, u: &[f64]) -> f64 {
     model.contact_nodes(u).iter().fold(0.0f64, |m, n| m.max(-n.gap))

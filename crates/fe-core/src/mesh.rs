@@ -178,7 +178,7 @@ fn plan_layers(s: &MeshSettings, bottom_columns: usize) -> Vec<Layer> {
     let mut in_level = 0;
     let mut y = 0.0;
     let mut thickness = s.width / columns as f64;
-    let can_halve = |c: usize| c % 2 == 0 && c / 2 >= s.min_columns;
+    let can_halve = |c: usize| c.is_multiple_of(2) && c / 2 >= s.min_columns;
     while y < s.height * (1.0 - 1e-12) {
         if in_level >= s.layers_per_level && can_halve(columns) {
             columns /= 2;

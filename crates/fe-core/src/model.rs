@@ -12,7 +12,7 @@ use crate::constitutive::Constitutive;
 use crate::contact_geometry::{project, Placement};
 use crate::contact_law::ContactLaw;
 use crate::dofs::{DofMap, TopCondition};
-use crate::element::{q4_element, ElementOutput, Volumetric};
+use crate::element::{q4_element_with, ElementGeometry, ElementOutput, Volumetric};
 use crate::error::FeError;
 use crate::mesh::CellMesh;
 use crate::rough_surface::RoughSurface;
@@ -27,6 +27,9 @@ struct Scatter {
     weights: Vec<f64>,
     /// Position in the CSC values of (globals[i], globals[j]), row-major.
     positions: Vec<usize>,
+    /// Every local value is one global unknown with weight 1 (no ties): `direct[l]` is the
+    /// index into `globals` of local `l`, or `None` for a fixed local value.
+    direct: Option<Vec<Option<usize>>>,
 }
 
 impl Scatter {
@@ -42,10 +45,19 @@ impl Scatter {
                 weights[l * ng + g] += w;
             }
         }
+        let direct = locals
+            .iter()
+            .map(|c| match c.as_slice() {
+                [] => Some(None),
+                [(d, w)] if *w == 1.0 => Some(globals.binary_search(d).ok()),
+                _ => None,
+            })
+            .collect::<Option<Vec<Option<usize>>>>();
         Self {
             globals,
             weights,
             positions: Vec::new(),
+            direct,
         }
     }
 
@@ -66,6 +78,12 @@ impl Scatter {
     /// Local values `x_l = Σ_g T[l][g] u[g]`.
     fn gather(&self, u: &[f64], out: &mut [f64]) {
         let ng = self.globals.len();
+        if let Some(direct) = &self.direct {
+            for (o, g) in out.iter_mut().zip(direct) {
+                *o = g.map_or(0.0, |g| u[self.globals[g]]);
+            }
+            return;
+        }
         for (l, o) in out.iter_mut().enumerate() {
             *o = (0..ng).map(|g| self.weights[l * ng + g] * u[self.globals[g]]).sum();
         }
@@ -75,6 +93,24 @@ impl Scatter {
     fn add(&self, r: &[f64], k: Option<&[f64]>, residual: &mut [f64], matrix: Option<&mut CscMatrix>) {
         let ng = self.globals.len();
         let nl = r.len();
+        if let Some(direct) = &self.direct {
+            for (l, g) in direct.iter().enumerate() {
+                if let Some(g) = g {
+                    residual[self.globals[*g]] += r[l];
+                }
+            }
+            if let (Some(k), Some(m)) = (k, matrix) {
+                for (l, gl) in direct.iter().enumerate() {
+                    let Some(gl) = gl else { continue };
+                    for (q, gq) in direct.iter().enumerate() {
+                        if let Some(gq) = gq {
+                            m.values[self.positions[gl * ng + gq]] += k[l * nl + q];
+                        }
+                    }
+                }
+            }
+            return;
+        }
         for g in 0..ng {
             residual[self.globals[g]] += (0..nl).map(|l| self.weights[l * ng + g] * r[l]).sum::<f64>();
         }
@@ -124,6 +160,12 @@ pub struct Evaluation {
     pub dissipation: f64,
     /// Total contact force on the rubber, µm·MPa.
     pub contact_force: [f64; 2],
+    /// Total potential `Π = W + Φ_contact − f_ext·u` (µm²·MPa) whose gradient is the residual
+    /// (for elastic laws; for viscoelastic ones the stored energy stands in for the
+    /// incremental potential).
+    pub potential: f64,
+    /// `Σ |terms of Π|`, the scale of its round-off.
+    pub potential_scale: f64,
 }
 
 /// Everything the cell model is built from.
@@ -167,6 +209,7 @@ pub struct CellModel {
     /// Seconds spent assembling.
     pub assembly_seconds: f64,
     volumetric: Volumetric,
+    geometry: Vec<ElementGeometry>,
     element_scatter: Vec<Scatter>,
     node_scatter: Vec<Scatter>,
     tributary: Vec<f64>,
@@ -230,6 +273,7 @@ impl CellModel {
         }
         let history_trial = history_committed.clone();
         let tributary = mesh.bottom_tributary_lengths();
+        let geometry = mesh.elements.iter().map(|e| ElementGeometry::new(&e.coords)).collect();
         let placement = Placement {
             shift: 0.0,
             lift: surface.max_height(),
@@ -248,6 +292,7 @@ impl CellModel {
             multipliers: vec![0.0; n_face],
             assembly_seconds: 0.0,
             volumetric,
+            geometry,
             element_scatter,
             node_scatter,
             tributary,
@@ -290,8 +335,7 @@ impl CellModel {
         let hl = self.history_len;
         let (law, vol, dt) = (self.law.as_ref(), self.volumetric, self.dt);
         let outputs: Vec<Result<ElementOutput, FeError>> = self
-            .mesh
-            .elements
+            .geometry
             .par_iter()
             .zip(self.element_scatter.par_iter())
             .zip(self.history_committed.par_chunks(slot))
@@ -300,27 +344,20 @@ impl CellModel {
             .map(|(e, (((el, sc), h_old), h_new))| {
                 let mut ul = [0.0; 8];
                 sc.gather(u, &mut ul);
-                q4_element(
-                    &el.coords,
-                    &ul,
-                    law,
-                    vol,
-                    dt,
-                    &h_old[..hl],
-                    &mut h_new[..hl],
-                    want_tangent,
+                q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], want_tangent).map_err(
+                    |(point, source)| FeError::Constitutive {
+                        element: e,
+                        point,
+                        source,
+                    },
                 )
-                .map_err(|(point, source)| FeError::Constitutive {
-                    element: e,
-                    point,
-                    source,
-                })
             })
             .collect();
         let mut eval = Evaluation::default();
         for (out, sc) in outputs.into_iter().zip(&self.element_scatter) {
             let out = out?;
             eval.stored_energy += out.stored_energy;
+            eval.potential_scale += out.stored_energy.abs();
             eval.dissipation += out.dissipation;
             let k = out.tangent.transpose(); // column-major storage → row-major slice
             sc.add(
@@ -330,8 +367,12 @@ impl CellModel {
                 tangent.as_deref_mut(),
             );
         }
+        eval.potential = eval.stored_energy;
         if let Some(c) = self.contact.as_deref() {
             for (i, state) in self.contact_nodes_with(u, c).into_iter().enumerate() {
+                let phi = self.tributary[i] * c.potential(state.0.gap, self.multipliers[i]);
+                eval.potential += phi;
+                eval.potential_scale += phi;
                 eval.contact_force[0] += state.0.force[0];
                 eval.contact_force[1] += state.0.force[1];
                 let k = want_tangent.then_some(&state.1[..]);
@@ -346,10 +387,17 @@ impl CellModel {
         if let Some(ff) = &self.face_forces {
             for (i, f) in ff.iter().enumerate() {
                 self.node_scatter[i].add(&[-f[0], -f[1]], None, residual, None);
+                let mut d = [0.0; 2];
+                self.node_scatter[i].gather(u, &mut d);
+                let w = f[0] * d[0] + f[1] * d[1];
+                eval.potential -= w;
+                eval.potential_scale += w.abs();
             }
         }
         if let Some(t) = self.dofs.top_vertical {
             residual[t] += self.load;
+            eval.potential += self.load * u[t];
+            eval.potential_scale += (self.load * u[t]).abs();
         }
         self.assembly_seconds += start.elapsed().as_secs_f64();
         Ok(eval)
@@ -400,17 +448,24 @@ impl CellModel {
         }
     }
 
-    /// Augmented-Lagrange update of the multipliers from the gaps at `u`; returns the largest
-    /// penetration (µm, ≥ 0) before the update.
-    pub fn augment(&mut self, u: &[f64]) -> f64 {
-        let Some(c) = self.contact.as_deref() else { return 0.0 };
+    /// Augmented-Lagrange update of the multipliers from the gaps at `u`. Returns the largest
+    /// penetration before the update (µm, ≥ 0) and the relative change of the multipliers
+    /// `‖λ_new − λ_old‖ / ‖λ_new‖`.
+    pub fn augment(&mut self, u: &[f64]) -> (f64, f64) {
+        let Some(c) = self.contact.as_deref() else {
+            return (0.0, 0.0);
+        };
         let nodes = self.contact_nodes_with(u, c);
         let mut max_pen: f64 = 0.0;
+        let (mut change, mut norm) = (0.0, 0.0);
         for (i, (n, _)) in nodes.iter().enumerate() {
             max_pen = max_pen.max(-n.gap);
-            self.multipliers[i] = c.augmented_multiplier(n.gap, self.multipliers[i]);
+            let new = c.augmented_multiplier(n.gap, self.multipliers[i]);
+            change += (new - self.multipliers[i]).powi(2);
+            norm += new * new;
+            self.multipliers[i] = new;
         }
-        max_pen
+        (max_pen, if norm > 0.0 { (change / norm).sqrt() } else { 0.0 })
     }
 
     /// Displacement of every node, µm.
@@ -418,5 +473,36 @@ impl CellModel {
         (0..self.mesh.nodes.len())
             .map(|n| [self.dofs.value(n, 0, u), self.dofs.value(n, 1, u)])
             .collect()
+    }
+}
+
+impl CellModel {
+    /// Directional finite-difference check of the assembled tangent at `u`:
+    /// `‖(R(u + h d) − R(u − h d))/(2h) − K d‖ / ‖K d‖` for a pseudo-random direction `d` with
+    /// `‖d‖∞ = 1` and step `h` (µm).
+    pub fn tangent_check(&mut self, u: &[f64], h: f64) -> Result<f64, FeError> {
+        let n = self.size();
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let d: Vec<f64> = (0..n)
+            .map(|_| {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed % 2001) as f64 / 1000.0 - 1.0
+            })
+            .collect();
+        let mut k = self.matrix();
+        let mut r = vec![0.0; n];
+        self.evaluate(u, &mut r, Some(&mut k))?;
+        let mut kd = vec![0.0; n];
+        k.mul_vec(&d, &mut kd);
+        let up: Vec<f64> = u.iter().zip(&d).map(|(a, b)| a + h * b).collect();
+        let um: Vec<f64> = u.iter().zip(&d).map(|(a, b)| a - h * b).collect();
+        let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+        self.evaluate(&up, &mut rp, None)?;
+        self.evaluate(&um, &mut rm, None)?;
+        let num: f64 = (0..n).map(|i| ((rp[i] - rm[i]) / (2.0 * h) - kd[i]).powi(2)).sum();
+        let den: f64 = kd.iter().map(|v| v * v).sum();
+        Ok((num / den.max(1e-300)).sqrt())
     }
 }

@@ -2,15 +2,18 @@
 //!
 //! Convergence needs both the residual norm `‖R‖₂ ≤ residual_tolerance` and the last
 //! increment `‖Δu‖∞ ≤ increment_tolerance` (or a residual a thousand times below its
-//! tolerance, or an increment at round-off level with the residual within 100× its tolerance).
+//! tolerance, or an increment below a thousandth of its tolerance with the residual within 100× its tolerance).
 //!
-//! Line search, two levels:
-//! * always: the step is halved while the trial state cannot be evaluated (an inverted
-//!   element, a non-finite residual), up to `max_line_search` times;
-//! * `armijo = true`: also while `‖R(u + αΔu)‖ > (1 − α/4)‖R(u)‖`, keeping the best trial.
-//!   Off by default: with contact, a full Newton step that brings new nodes into contact
-//!   raises the residual for one iteration and then converges quadratically, where a
-//!   residual-decrease line search creeps the contact edge forward one node per iteration.
+//! Line search ([`LineSearch`]): the step is always halved while the trial state cannot be
+//! evaluated (an inverted element, a non-finite residual), up to `max_line_search` times. On
+//! top of that:
+//! * `Energy` (default): backtrack until the total potential decreases,
+//!   `Π(u + αΔu) ≤ Π(u) + 10⁻⁴ α R·Δu` (Armijo on the energy). The Newton direction of a
+//!   symmetric positive-definite tangent is a descent direction of Π, and a step that brings
+//!   new nodes into contact raises the residual but hardly the energy, so full steps are kept
+//!   where a residual test would creep the contact edge forward one node per iteration.
+//! * `Residual`: backtrack until `‖R(u + αΔu)‖ ≤ (1 − α/4)‖R(u)‖`, keeping the best trial.
+//! * `None`: full Newton steps.
 //!
 //! No hidden damping; one `debug` log row per iteration.
 
@@ -32,8 +35,20 @@ pub struct NewtonSettings {
     pub increment_tolerance: f64,
     /// Largest number of step halvings in the line search (default 8).
     pub max_line_search: usize,
-    /// Residual-decrease (Armijo) line search (default off, see the module docs).
-    pub armijo: bool,
+    /// Line search (default `Energy`).
+    pub line_search: LineSearch,
+}
+
+/// Which test a Newton step must pass (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineSearch {
+    /// Armijo decrease of the total potential.
+    #[default]
+    Energy,
+    /// Decrease of the residual norm.
+    Residual,
+    /// Full steps (halved only when a trial state cannot be evaluated).
+    None,
 }
 
 impl Default for NewtonSettings {
@@ -43,7 +58,7 @@ impl Default for NewtonSettings {
             residual_tolerance: 1e-9,
             increment_tolerance: 1e-9,
             max_line_search: 8,
-            armijo: false,
+            line_search: LineSearch::Energy,
         }
     }
 }
@@ -96,7 +111,7 @@ pub fn solve(
     for it in 0..=settings.max_iterations {
         let done = (res <= settings.residual_tolerance
             && (inc <= settings.increment_tolerance || res <= 1e-3 * settings.residual_tolerance))
-            || (inc <= 1e-6 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
+            || (inc <= 1e-3 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
         tracing::debug!(iteration = it, residual = res, increment = inc, "newton");
         if done || (it > 0 && res == 0.0) {
             stats.iterations = it;
@@ -122,25 +137,40 @@ pub fn solve(
         solver.solve(&rhs, &mut du)?;
         stats.factorisation_seconds += (t1 - t0).as_secs_f64();
         stats.solve_seconds += t1.elapsed().as_secs_f64();
-        // Backtracking line search on ‖R‖.
+        if tracing::enabled!(tracing::Level::DEBUG) {
+            let lin = crate::solvers::relative_residual(matrix, &rhs, &du);
+            let slope: f64 = r.iter().zip(&du).map(|(a, b)| a * b).sum();
+            tracing::debug!(linear_residual = lin, slope, "newton direction");
+        }
+        // Backtracking line search (see the module docs). Each trial is assembled with its
+        // tangent, so the accepted one needs no second assembly.
+        let slope: f64 = r.iter().zip(&du).map(|(a, b)| a * b).sum();
         let mut alpha = 1.0;
         let mut best: Option<(f64, f64)> = None;
+        let mut accepted = None;
         for ls in 0..=settings.max_line_search {
             for i in 0..n {
                 u_trial[i] = u[i] + alpha * du[i];
             }
-            let trial = model.evaluate(&u_trial, &mut r_trial, None);
-            if trial.is_ok() {
+            if let Ok(trial) = model.evaluate(&u_trial, &mut r_trial, Some(matrix)) {
                 let res_trial = masked_norm(&r_trial, prescribed);
                 if res_trial.is_finite() {
                     if best.is_none_or(|(_, b)| res_trial < b) {
                         best = Some((alpha, res_trial));
                     }
-                    if !settings.armijo
-                        || res_trial <= (1.0 - 0.25 * alpha) * res
-                        || res_trial <= settings.residual_tolerance
-                    {
-                        best = Some((alpha, res_trial));
+                    let noise = 1e-11 * (eval.potential_scale + trial.potential_scale);
+                    let accept = match settings.line_search {
+                        LineSearch::None => true,
+                        LineSearch::Residual => {
+                            res_trial <= (1.0 - 0.25 * alpha) * res || res_trial <= settings.residual_tolerance
+                        }
+                        LineSearch::Energy => {
+                            trial.potential <= eval.potential + 1e-4 * alpha * slope.min(0.0) + noise
+                                || res_trial <= settings.residual_tolerance
+                        }
+                    };
+                    if accept {
+                        accepted = Some((alpha, trial, res_trial));
                         break;
                     }
                 }
@@ -149,19 +179,29 @@ pub fn solve(
                 alpha *= 0.5;
             }
         }
-        let Some((alpha, _)) = best else {
-            return Err(FeError::NotConverged {
-                iterations: it + 1,
-                residual_norm: res,
-                increment_norm: inc,
-            });
+        let (alpha, trial, res_trial) = match accepted {
+            Some(a) => a,
+            None => {
+                // No trial passed: take the one with the smallest residual.
+                let Some((alpha, _)) = best else {
+                    return Err(FeError::NotConverged {
+                        iterations: it + 1,
+                        residual_norm: res,
+                        increment_norm: inc,
+                    });
+                };
+                for i in 0..n {
+                    u_trial[i] = u[i] + alpha * du[i];
+                }
+                let trial = model.evaluate(&u_trial, &mut r_trial, Some(matrix))?;
+                (alpha, trial, masked_norm(&r_trial, prescribed))
+            }
         };
-        for i in 0..n {
-            u[i] += alpha * du[i];
-        }
+        u.copy_from_slice(&u_trial);
+        std::mem::swap(&mut r, &mut r_trial);
         inc = alpha * du.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        eval = model.evaluate(u, &mut r, Some(matrix))?;
-        res = masked_norm(&r, prescribed);
+        eval = trial;
+        res = res_trial;
     }
     Err(FeError::NotConverged {
         iterations: settings.max_iterations,

@@ -41,7 +41,7 @@ impl MooneyRivlin {
     pub fn response(&self, f: &Matrix2<f64>) -> Result<IsochoricResponse, ConstitutiveError> {
         let inv = invariants(f);
         let [i1, i2, j] = inv.values;
-        if !(j > 0.0) {
+        if j <= 0.0 || j.is_nan() {
             return Err(ConstitutiveError::InvertedElement { det_f: j });
         }
         let (c10, c01) = (self.c10, self.c01);

@@ -60,9 +60,9 @@ pub fn chain_rule(inv: &Invariants, dw: [f64; 3], ddw: [[f64; 3]; 3]) -> (Matrix
     for i in 0..3 {
         p += dw[i] * inv.first[i];
         a += dw[i] * inv.second[i];
-        for k in 0..3 {
+        for (k, first_k) in inv.first.iter().enumerate() {
             if ddw[i][k] != 0.0 {
-                a += ddw[i][k] * inv.first[i] * inv.first[k].transpose();
+                a += ddw[i][k] * inv.first[i] * first_k.transpose();
             }
         }
     }

@@ -9,6 +9,7 @@ pub mod elastic;
 pub mod error;
 pub mod hyperelastic;
 pub mod invariants;
+pub mod spec;
 pub mod tangent_check;
 pub mod volumetric;
 

@@ -108,7 +108,7 @@ pub fn summarize(
         let x = |k: usize| nodes[k % n].position[0] + period * (k / n) as f64;
         let p = |k: usize| nodes[k % n].pressure;
         for s in 0..n {
-            if !(on[s] && !on[(s + n - 1) % n]) {
+            if !on[s] || on[(s + n - 1) % n] {
                 continue;
             }
             let mut e = s;

@@ -13,3 +13,6 @@ pub use error::SurfaceError;
 pub use harmonic::Harmonic;
 pub use sine::Sine;
 pub use superposed::Superposed;
+
+pub mod spec;
+pub use spec::SurfaceSpec;

@@ -6,6 +6,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymmetricOrdering,
 };
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -45,7 +46,12 @@ impl LinearSolver for FaerLdlt {
                 sym_a,
                 Side::Lower,
                 SymmetricOrdering::Amd,
-                CholeskySymbolicParams::default(),
+                CholeskySymbolicParams {
+                    // Supernodal is about 2× faster than faer's automatic (simplicial) choice on these
+                    // 2D meshes of 10⁴ unknowns (measured with `hysfric bench`).
+                    supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                    ..Default::default()
+                },
             )
             .map_err(|e| Self::error(format!("{e:?}")))?;
             self.l_values = vec![0.0; sym.len_val()];

@@ -1,0 +1,53 @@
+//! Errors of the app: each says what is wrong and how to fix it.
+
+use std::path::PathBuf;
+
+/// What went wrong in a command.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The scene file is not valid RON or has wrong keys.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Scene {
+        /// File (or "--set" / "default scene").
+        origin: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `--set key.path=value` override is malformed.
+    #[error("--set {0}")]
+    Override(String),
+    /// The scene is valid RON but describes a model that cannot be built.
+    #[error("invalid scene: {0}")]
+    Invalid(String),
+    /// The computation failed.
+    #[error(transparent)]
+    Fe(#[from] fe_core::FeError),
+}
+
+impl From<material::MaterialError> for AppError {
+    fn from(e: material::MaterialError) -> Self {
+        AppError::Invalid(format!("material: {e}"))
+    }
+}
+impl From<surface::SurfaceError> for AppError {
+    fn from(e: surface::SurfaceError) -> Self {
+        AppError::Invalid(format!("surface: {e}"))
+    }
+}
+impl From<contact::ContactError> for AppError {
+    fn from(e: contact::ContactError) -> Self {
+        AppError::Invalid(format!("contact: {e}"))
+    }
+}

@@ -1,0 +1,82 @@
+//! Writing a run's results: `summary.json` and `contact_pressure.csv`, each written to a
+//! temporary file and renamed, so an interrupted run never leaves a half-written result.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::error::AppError;
+use crate::simulation::RunResult;
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> AppError + '_ {
+    move |source| AppError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Writes `text` to `path` atomically (temporary file + rename).
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), AppError> {
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, text).map_err(io(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(io(path))
+}
+
+/// Writes `summary.json` and `contact_pressure.csv` into `dir` (created if needed).
+pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let json = serde_json::to_string_pretty(&result.summary).map_err(|e| AppError::Invalid(e.to_string()))?;
+    write_atomic(&dir.join("summary.json"), &(json + "\n"))?;
+    let mut csv = String::from("x_um,pressure_mpa\n");
+    for n in &result.contact_nodes {
+        let _ = writeln!(csv, "{:.6},{:.8e}", n.position[0], n.pressure);
+    }
+    write_atomic(&dir.join("contact_pressure.csv"), &csv)
+}
+
+/// The short human summary printed after a run.
+pub fn human_summary(result: &RunResult) -> String {
+    let s = &result.summary;
+    let mut out = String::new();
+    let _ = writeln!(out, "surface   {}", s.model.surface);
+    let _ = writeln!(out, "material  {}", s.model.material);
+    let _ = writeln!(out, "contact   {}", s.model.contact);
+    let _ = writeln!(
+        out,
+        "model     {} DOFs, {} elements, contact element {:.4} µm",
+        s.dofs, s.elements, s.contact_size_um
+    );
+    let _ = writeln!(
+        out,
+        "solved    {} increments, {} Newton iterations, {} cut-backs, {} augmentations in {:.3} s \
+         (mesh {:.3}, assembly {:.3}, factorisation {:.3}, solve {:.3})",
+        s.steps,
+        s.newton_iterations,
+        s.cutbacks,
+        s.augmentations,
+        s.wall_s,
+        s.timings.mesh_s,
+        s.timings.assembly_s,
+        s.timings.factorisation_s,
+        s.timings.solve_s
+    );
+    let _ = writeln!(
+        out,
+        "result    contact fraction {:.4}, penetration {:.4} µm, mean pressure {:.4} MPa, max pressure {:.4} MPa",
+        s.contact_fraction, s.penetration_um, s.mean_pressure_mpa, s.max_pressure_mpa
+    );
+    let _ = writeln!(
+        out,
+        "accuracy  largest node penetration {:.2e} µm",
+        s.max_penetration_um
+    );
+    if let Some(w) = &s.westergaard {
+        let _ = writeln!(
+            out,
+            "reference Westergaard (small strain, half-plane): contact fraction {:.4} ({:+.2} %), penetration {:.4} µm",
+            w.contact_fraction,
+            100.0 * w.contact_fraction_deviation,
+            w.penetration_um
+        );
+    }
+    out
+}

@@ -1,0 +1,272 @@
+//! The scene file: a typed tree, one struct per concern, every field but `surface` and
+//! `material` with a documented default, unknown keys rejected.
+//!
+//! ```text
+//! Scene(
+//!     surface: Sine(wavelength_um: 100.0, amplitude_um: 4.0),
+//!     material: NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0),
+//!     temperature_c: 25.0,
+//!     block: (height_um: 500.0),
+//!     mesh: (contact_size_um: 0.25),
+//!     contact: Penalty(factor: 100.0),
+//!     loading: (pressure_mpa: 1.0, speed_mm_s: 0.0),
+//! )
+//! ```
+
+use std::path::Path;
+
+use contact::ContactSpec;
+use material::spec::MaterialSpec;
+use serde::{Deserialize, Serialize};
+use surface::SurfaceSpec;
+
+use crate::error::AppError;
+use crate::overrides::Document;
+
+/// The built-in default scene of `hysfric run` (surface A of the reference study).
+pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.ron");
+
+/// A complete scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The rigid counter-surface.
+    pub surface: SurfaceSpec,
+    /// The rubber.
+    pub material: MaterialSpec,
+    /// Temperature, °C (default 25; used by temperature-dependent materials).
+    #[serde(default = "default_temperature")]
+    pub temperature_c: f64,
+    /// The rubber block.
+    #[serde(default)]
+    pub block: Block,
+    /// The mesh.
+    #[serde(default)]
+    pub mesh: Mesh,
+    /// The contact law (default `Penalty(factor: 100.0)`).
+    #[serde(default)]
+    pub contact: ContactSpec,
+    /// Load and speed.
+    #[serde(default)]
+    pub loading: Loading,
+    /// Linear solver and element technology.
+    #[serde(default)]
+    pub numerics: Numerics,
+}
+
+fn default_temperature() -> f64 {
+    25.0
+}
+
+/// The rubber block.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Block {
+    /// Height of the block, µm (default 500, as in the study).
+    pub height_um: f64,
+}
+
+impl Default for Block {
+    fn default() -> Self {
+        Self { height_um: 500.0 }
+    }
+}
+
+/// The mesh.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Mesh {
+    /// Element size along the contact face, µm (default 0.25, the study's converged size).
+    pub contact_size_um: f64,
+    /// Layers of equal elements before the element width doubles with depth (default 4).
+    pub layers_per_level: usize,
+    /// Fewest element columns deep in the block (default 16).
+    pub min_columns: usize,
+    /// Largest element aspect ratio in the upper block (default 4).
+    pub max_aspect: f64,
+    /// Growth of layer heights in the upper block (default 1.1).
+    pub growth: f64,
+}
+
+impl Default for Mesh {
+    fn default() -> Self {
+        Self {
+            contact_size_um: 0.25,
+            layers_per_level: 4,
+            min_columns: 16,
+            max_aspect: 4.0,
+            growth: 1.1,
+        }
+    }
+}
+
+/// Load and speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Loading {
+    /// Mean contact pressure p̄ on the top, MPa (default 1, as in the study).
+    pub pressure_mpa: f64,
+    /// Sliding speed, mm/s (default 0: indentation only).
+    pub speed_mm_s: f64,
+}
+
+impl Default for Loading {
+    fn default() -> Self {
+        Self {
+            pressure_mpa: 1.0,
+            speed_mm_s: 0.0,
+        }
+    }
+}
+
+/// Linear solver backend.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub enum SolverSpec {
+    /// faer supernodal sparse LDLᵀ (default).
+    #[default]
+    FaerLdlt,
+    /// Jacobi-preconditioned CG on sprs matrices (slow on near-incompressible rubber).
+    SprsPcg {
+        /// Relative residual tolerance.
+        tolerance: f64,
+        /// Iteration cap.
+        max_iterations: usize,
+    },
+}
+
+/// Element formulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ElementSpec {
+    /// Q4 with mean dilatation (Q1P0), locking-free (default).
+    #[default]
+    MeanDilatation,
+    /// Plain displacement Q4 (locks for near-incompressible rubber; for comparison only).
+    Displacement,
+}
+
+/// Newton line search (see `fe_core::newton`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum LineSearchSpec {
+    /// Armijo decrease of the total potential (default).
+    #[default]
+    Energy,
+    /// Decrease of the residual norm.
+    Residual,
+    /// Full Newton steps.
+    None,
+}
+
+/// Numerical settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Linear solver (default `FaerLdlt`).
+    pub solver: SolverSpec,
+    /// Element (default `MeanDilatation`).
+    pub element: ElementSpec,
+    /// Newton residual tolerance relative to the total load (default 1e-8).
+    pub relative_tolerance: f64,
+    /// Newton iteration cap per increment (default 25).
+    pub max_iterations: usize,
+    /// Newton line search: `Energy` (default: the total potential must decrease),
+    /// `Residual` (the residual norm must decrease) or `None` (full steps).
+    pub line_search: LineSearchSpec,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            solver: SolverSpec::FaerLdlt,
+            element: ElementSpec::MeanDilatation,
+            relative_tolerance: 1e-8,
+            max_iterations: 25,
+            line_search: LineSearchSpec::Energy,
+        }
+    }
+}
+
+impl Scene {
+    /// Parses RON text; `origin` names the source in error messages.
+    pub fn from_ron(text: &str, origin: &str) -> Result<Self, AppError> {
+        ron::from_str(text).map_err(|e| AppError::Scene {
+            origin: origin.to_string(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })
+    }
+
+    /// Parses RON text after applying `--set key.path=value` overrides.
+    pub fn from_ron_with_overrides(text: &str, origin: &str, overrides: &[String]) -> Result<Self, AppError> {
+        if overrides.is_empty() {
+            return Self::from_ron(text, origin);
+        }
+        let mut doc = Document::parse(text).map_err(|e| AppError::Scene {
+            origin: origin.to_string(),
+            line: e.line,
+            column: e.column,
+            message: e.message,
+        })?;
+        for o in overrides {
+            doc.apply(o).map_err(AppError::Override)?;
+        }
+        Self::from_ron(
+            &doc.to_ron(),
+            &format!("{origin} (after --set {})", overrides.join(" --set ")),
+        )
+    }
+
+    /// Reads a scene file.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Self, AppError> {
+        let text = std::fs::read_to_string(path).map_err(|source| AppError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_ron_with_overrides(&text, &path.display().to_string(), overrides)
+    }
+
+    /// The built-in default scene.
+    pub fn default_scene(overrides: &[String]) -> Result<Self, AppError> {
+        Self::from_ron_with_overrides(DEFAULT_SCENE, "default scene", overrides)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scene_defaults_work() {
+        let s = Scene::from_ron(
+            "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 4.0), material: Elastic(youngs_mpa: 10.0, poisson: 0.4995))",
+            "t",
+        )
+        .unwrap();
+        assert_eq!(s.block.height_um, 500.0);
+        assert_eq!(s.mesh.contact_size_um, 0.25);
+        assert_eq!(s.loading.pressure_mpa, 1.0);
+        assert_eq!(s.temperature_c, 25.0);
+        assert!(matches!(s.contact, ContactSpec::Penalty { .. }));
+        let d = Scene::default_scene(&[]).unwrap();
+        assert!(matches!(d.surface, SurfaceSpec::Sine { .. }));
+    }
+
+    #[test]
+    fn scene_handles_errors() {
+        let e = Scene::from_ron(
+            "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 4.0), materal: 3)",
+            "f.ron",
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("f.ron:1:"), "{msg}");
+        assert!(msg.contains("materal"), "{msg}");
+        let e = Scene::from_ron(
+            "Scene(\n  surface: Sine(wavelength_um: 100.0 amplitude_um: 4.0),\n)",
+            "g.ron",
+        )
+        .unwrap_err();
+        assert!(e.to_string().starts_with("g.ron:2:"), "{e}");
+    }
+}

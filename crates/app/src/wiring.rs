@@ -1,0 +1,113 @@
+//! Scene → concrete adapters. The only place in hysfric that names them.
+
+use fe_core::dofs::TopCondition;
+use fe_core::element::Volumetric;
+use fe_core::mesh::{CellMesh, MeshSettings};
+use fe_core::model::CellParts;
+use fe_core::solvers::{FaerLdlt, SprsPcg};
+use fe_core::{Constitutive, LinearSolver, RoughSurface};
+
+use crate::error::AppError;
+use crate::scene::{ElementSpec, Scene, SolverSpec};
+
+/// Fewest elements per shortest wavelength accepted.
+pub const MIN_ELEMENTS_PER_WAVELENGTH: f64 = 8.0;
+
+/// Checks what serde cannot: ranges and the mesh resolution.
+pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppError> {
+    let p = scene.loading.pressure_mpa;
+    if !(p.is_finite() && p > 0.0) {
+        return Err(AppError::Invalid(format!(
+            "loading.pressure_mpa must be positive, got {p}"
+        )));
+    }
+    let v = scene.loading.speed_mm_s;
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(AppError::Invalid(format!(
+            "loading.speed_mm_s must be zero or positive, got {v}"
+        )));
+    }
+    if v > 0.0 {
+        return Err(AppError::Invalid(
+            "sliding (loading.speed_mm_s > 0) is not available in this version; set loading.speed_mm_s=0 for indentation"
+                .into(),
+        ));
+    }
+    let h = scene.mesh.contact_size_um;
+    if !(h.is_finite() && h > 0.0) {
+        return Err(AppError::Invalid(format!(
+            "mesh.contact_size_um must be positive, got {h}"
+        )));
+    }
+    let shortest = surface.shortest_wavelength();
+    if shortest / h < MIN_ELEMENTS_PER_WAVELENGTH {
+        return Err(AppError::Invalid(format!(
+            "mesh.contact_size_um = {h} µm gives {:.1} elements over the shortest wavelength {shortest:.4} µm; \
+             at least {MIN_ELEMENTS_PER_WAVELENGTH} are needed: use mesh.contact_size_um ≤ {:.4}",
+            shortest / h,
+            shortest / MIN_ELEMENTS_PER_WAVELENGTH
+        )));
+    }
+    let hb = scene.block.height_um;
+    if !(hb.is_finite() && hb > 0.0) {
+        return Err(AppError::Invalid(format!("block.height_um must be positive, got {hb}")));
+    }
+    if !scene.temperature_c.is_finite() {
+        return Err(AppError::Invalid("temperature_c must be a number".into()));
+    }
+    if !(scene.numerics.relative_tolerance > 0.0 && scene.numerics.relative_tolerance < 1.0) {
+        return Err(AppError::Invalid(
+            "numerics.relative_tolerance must lie in (0, 1)".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The mesh settings of a scene for a surface period.
+pub fn mesh_settings(scene: &Scene, period: f64) -> MeshSettings {
+    let m = &scene.mesh;
+    MeshSettings {
+        width: period,
+        height: scene.block.height_um,
+        contact_size: m.contact_size_um,
+        layers_per_level: m.layers_per_level,
+        min_columns: m.min_columns,
+        max_aspect: m.max_aspect,
+        growth: m.growth,
+    }
+}
+
+/// The material law of a scene.
+pub fn material(scene: &Scene) -> Result<Box<dyn Constitutive>, AppError> {
+    Ok(scene.material.build()?)
+}
+
+/// The linear solver of a scene.
+pub fn solver(scene: &Scene) -> Box<dyn LinearSolver> {
+    match scene.numerics.solver {
+        SolverSpec::FaerLdlt => Box::new(FaerLdlt::default()),
+        SolverSpec::SprsPcg {
+            tolerance,
+            max_iterations,
+        } => Box::new(SprsPcg::new(tolerance, max_iterations)),
+    }
+}
+
+/// Everything the cell model needs, from a scene and its (already built) mesh.
+pub fn cell_parts(scene: &Scene, mesh: CellMesh) -> Result<CellParts, AppError> {
+    let surface = scene.surface.build()?;
+    let law = material(scene)?;
+    let contact = scene.contact.build(law.plane_strain_modulus(), mesh.contact_size)?;
+    let volumetric = match scene.numerics.element {
+        ElementSpec::MeanDilatation => Volumetric::MeanDilatation,
+        ElementSpec::Displacement => Volumetric::Full,
+    };
+    Ok(CellParts {
+        mesh,
+        law,
+        contact: Some(contact),
+        surface,
+        volumetric,
+        top: TopCondition::SharedVertical,
+    })
+}

@@ -1,0 +1,123 @@
+//! The `hysfric` command line: runs, checks, and clear errors (never a panic) on bad input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn hysfric(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hysfric"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+#[test]
+fn run_default_scene_writes_summary_and_pressure() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(&["run", "--out", "res"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("res/summary.json")).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "contact_fraction",
+        "penetration_um",
+        "mean_pressure_mpa",
+        "max_pressure_mpa",
+        "dofs",
+        "elements",
+        "steps",
+        "newton_iterations",
+        "wall_s",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}");
+    }
+    let f = s["contact_fraction"].as_f64().unwrap();
+    assert!(f > 0.3 && f < 0.9, "contact fraction {f}");
+    assert!((s["mean_pressure_mpa"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+    let csv = std::fs::read_to_string(dir.path().join("res/contact_pressure.csv")).unwrap();
+    assert!(csv.starts_with("x_um,pressure_mpa\n"));
+    assert_eq!(csv.lines().count(), 1 + 400);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("contact fraction"), "{out}");
+}
+
+#[test]
+fn superposed_surface_and_overrides_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(
+        &[
+            "run",
+            "--out",
+            "ab",
+            "--set",
+            "surface=Superposed([(wavelength_um: 100.0, amplitude_um: 4.0), (wavelength_um: 11.11, amplitude_um: 1.0)])",
+            "--set",
+            "mesh.contact_size_um=0.5",
+            "--set",
+            "loading.pressure_mpa=0.3",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("ab/summary.json")).unwrap()).unwrap();
+    assert!((s["mean_pressure_mpa"].as_f64().unwrap() - 0.3).abs() < 1e-6);
+    assert!(s["contact_patches"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn check_prints_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(&["check"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("DOFs") && out.contains("elements") && out.contains("sine") && out.contains("Neo-Hooke"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bad_input_gets_a_clear_error_and_no_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        std::fs::write(dir.path().join(name), text).unwrap();
+        name.to_string()
+    };
+    let good_surface = "surface: Sine(wavelength_um: 100.0, amplitude_um: 4.0)";
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec![write("syntax.ron", &format!("Scene(\n  {good_surface},\n  material: NeoHooke(c10_mpa: 1.0 bulk_mpa: 1000.0),\n)"))], "syntax.ron:3:"),
+        (vec![write("unknown.ron", &format!("Scene({good_surface}, material: NeoHooke(c10_mpa: 1.0, bulk_mpa: 1e3), loadng: (pressure_mpa: 1.0))"))], "loadng"),
+        (vec![write("negative.ron", &format!("Scene({good_surface}, material: NeoHooke(c10_mpa: -1.0, bulk_mpa: 1e3))"))], "c10_mpa must be a positive modulus"),
+        (vec![write("poisson.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.5))"))], "poisson must lie in (-1, 0.5)"),
+        (vec![write("coarse.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), mesh: (contact_size_um: 20.0))"))], "elements over the shortest wavelength"),
+        (vec![write("pressure.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), loading: (pressure_mpa: 0.0))"))], "pressure_mpa must be positive"),
+        (vec![write("incommensurate.ron", "Scene(surface: Superposed([(wavelength_um: 100.0, amplitude_um: 4.0), (wavelength_um: 70.7107, amplitude_um: 1.0)]), material: Elastic(youngs_mpa: 10.0, poisson: 0.49))")], "not commensurate"),
+        (vec!["missing.ron".to_string()], "missing.ron"),
+        (vec![write("ok.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49))")), "--set".into(), "loading.pressure_mpa".into()], "expected key.path=value"),
+    ];
+    for (args, expected) in cases {
+        let mut full = vec!["check".to_string()];
+        full.extend(args.iter().cloned());
+        let argv: Vec<&str> = full.iter().map(String::as_str).collect();
+        let o = hysfric(&argv, dir.path());
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: expected '{expected}' in: {err}");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+}
+
+#[test]
+fn help_describes_the_commands() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(&["--help"], dir.path());
+    let out = String::from_utf8_lossy(&o.stdout);
+    for word in ["run", "check", "bench", "default scene"] {
+        assert!(out.contains(word), "--help lacks '{word}': {out}");
+    }
+}

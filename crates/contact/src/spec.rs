@@ -1,0 +1,85 @@
+//! Serde description of the contact law, as written in scene files (RON).
+
+use fe_core::ContactLaw;
+use serde::{Deserialize, Serialize};
+
+use crate::{default_stiffness, AugmentedLagrange, ContactError, Penalty};
+
+fn default_penalty_factor() -> f64 {
+    100.0
+}
+fn default_al_factor() -> f64 {
+    1.0
+}
+fn default_gap_tolerance() -> f64 {
+    1e-3
+}
+fn default_max_augmentations() -> usize {
+    30
+}
+
+/// A normal contact law. The stiffness is `factor · E*/h` unless given in MPa/µm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ContactSpec {
+    /// Penalty `p = ε⟨−g⟩`.
+    Penalty {
+        /// ε as a multiple of `E*/h` (default 100).
+        #[serde(default = "default_penalty_factor")]
+        factor: f64,
+        /// ε in MPa/µm; overrides `factor`.
+        #[serde(default)]
+        stiffness_mpa_per_um: Option<f64>,
+    },
+    /// Augmented Lagrange (Uzawa) until `max(−g) ≤ gap_tolerance · h`.
+    AugmentedLagrange {
+        /// ε as a multiple of `E*/h` (default 1).
+        #[serde(default = "default_al_factor")]
+        factor: f64,
+        /// ε in MPa/µm; overrides `factor`.
+        #[serde(default)]
+        stiffness_mpa_per_um: Option<f64>,
+        /// Largest penetration as a fraction of the contact element size h (default 1e-3).
+        #[serde(default = "default_gap_tolerance")]
+        gap_tolerance: f64,
+        /// Uzawa loop cap (default 30).
+        #[serde(default = "default_max_augmentations")]
+        max_augmentations: usize,
+    },
+}
+
+impl Default for ContactSpec {
+    fn default() -> Self {
+        ContactSpec::Penalty {
+            factor: default_penalty_factor(),
+            stiffness_mpa_per_um: None,
+        }
+    }
+}
+
+impl ContactSpec {
+    /// Builds the law for a rubber of plane-strain modulus `modulus` (MPa) and contact element
+    /// size `element_size` (µm).
+    pub fn build(&self, modulus: f64, element_size: f64) -> Result<Box<dyn ContactLaw>, ContactError> {
+        Ok(match *self {
+            ContactSpec::Penalty {
+                factor,
+                stiffness_mpa_per_um,
+            } => Box::new(Penalty::new(stiffness_mpa_per_um.unwrap_or(default_stiffness(
+                factor,
+                modulus,
+                element_size,
+            )))?),
+            ContactSpec::AugmentedLagrange {
+                factor,
+                stiffness_mpa_per_um,
+                gap_tolerance,
+                max_augmentations,
+            } => Box::new(AugmentedLagrange::new(
+                stiffness_mpa_per_um.unwrap_or(default_stiffness(factor, modulus, element_size)),
+                gap_tolerance * element_size,
+                max_augmentations,
+            )?),
+        })
+    }
+}
