@@ -5,11 +5,13 @@
 //! `contact_pressure.csv`). Unit conversions happen here and only here: scenes are in µm, MPa,
 //! mm/s, °C; the core works in µm–MPa–s.
 
+pub mod curves;
 pub mod error;
 pub mod output;
 pub mod overrides;
 pub mod scene;
 pub mod simulation;
+pub mod svg;
 pub mod wiring;
 
 pub use error::AppError;

@@ -47,6 +47,25 @@ enum Command {
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         overrides: Vec<String>,
     },
+    /// Write a material's master curves (E', E'', tan δ vs frequency) at several temperatures.
+    ///
+    /// Writes DIR/curves.csv (temperature_C,frequency_Hz,storage_MPa,loss_MPa,tan_delta) on a
+    /// log grid 1e-8…1e16 Hz and DIR/curves.svg with 100 Hz and 900 Hz marked.
+    Curves {
+        /// Material file (RON), e.g. materials/one_term_example.ron.
+        material: PathBuf,
+        /// Temperatures, °C, comma separated.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "-50,25,150",
+            allow_hyphen_values = true
+        )]
+        temps: Vec<f64>,
+        /// Output directory [default: out/<material name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Time a scene: run it several times and print the median time and its split.
     Bench {
         /// Scene file (RON). Omit it to time the built-in default scene.
@@ -108,6 +127,30 @@ fn run(cli: Cli) -> Result<(), AppError> {
                 "loading   p = {} MPa, v = {} mm/s, T = {} °C",
                 s.loading.pressure_mpa, s.loading.speed_mm_s, s.temperature_c
             );
+        }
+        Command::Curves { material, temps, out } => {
+            let spec = material::spec::MaterialSpec::load(&material).map_err(|e| AppError::Invalid(e.to_string()))?;
+            let lv = spec
+                .linear_viscoelastic(material.parent())
+                .map_err(|e| AppError::Invalid(e.to_string()))?;
+            let name = material
+                .file_stem()
+                .map_or("material".into(), |n| n.to_string_lossy().to_string());
+            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&name));
+            let points = hysfric::curves::curves(&lv, &temps)?;
+            hysfric::curves::write_curves(&dir, &points, &temps, &format!("{name}: master curves"))?;
+            for &t in &temps {
+                for f in [100.0, 900.0] {
+                    let m = lv.tensile_modulus(f, t).map_err(|e| AppError::Invalid(e.to_string()))?;
+                    println!(
+                        "{t:>7} °C {f:>5} Hz: E' = {:.4e} MPa, E'' = {:.4e} MPa, tan δ = {:.4}",
+                        m.storage,
+                        m.loss,
+                        m.tan_delta()
+                    );
+                }
+            }
+            println!("written   {}/curves.csv, {}/curves.svg", dir.display(), dir.display());
         }
         Command::Bench {
             scene,

@@ -52,6 +52,9 @@ pub struct Scene {
     /// Linear solver and element technology.
     #[serde(default)]
     pub numerics: Numerics,
+    /// Directory that relative paths in the scene (material files) are taken from.
+    #[serde(skip)]
+    pub base_dir: Option<std::path::PathBuf>,
 }
 
 fn default_temperature() -> f64 {
@@ -108,6 +111,9 @@ pub struct Loading {
     pub pressure_mpa: f64,
     /// Sliding speed, mm/s (default 0: indentation only).
     pub speed_mm_s: f64,
+    /// Duration of the indentation, s (default 0.2, as in the study; matters for
+    /// viscoelastic rubber).
+    pub indentation_time_s: f64,
 }
 
 impl Default for Loading {
@@ -115,6 +121,7 @@ impl Default for Loading {
         Self {
             pressure_mpa: 1.0,
             speed_mm_s: 0.0,
+            indentation_time_s: 0.2,
         }
     }
 }
@@ -189,12 +196,14 @@ impl Default for Numerics {
 impl Scene {
     /// Parses RON text; `origin` names the source in error messages.
     pub fn from_ron(text: &str, origin: &str) -> Result<Self, AppError> {
-        ron::from_str(text).map_err(|e| AppError::Scene {
-            origin: origin.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })
+        material::spec::ron_options()
+            .from_str(text)
+            .map_err(|e| AppError::Scene {
+                origin: origin.to_string(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+                message: e.code.to_string(),
+            })
     }
 
     /// Parses RON text after applying `--set key.path=value` overrides.
@@ -223,7 +232,9 @@ impl Scene {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_ron_with_overrides(&text, &path.display().to_string(), overrides)
+        let mut scene = Self::from_ron_with_overrides(&text, &path.display().to_string(), overrides)?;
+        scene.base_dir = path.parent().map(|p| p.to_path_buf());
+        Ok(scene)
     }
 
     /// The built-in default scene.

@@ -150,6 +150,7 @@ impl Simulation {
     pub fn run(mut self) -> Result<RunResult, AppError> {
         let mut settings = IndentationSettings {
             relative_tolerance: self.scene.numerics.relative_tolerance,
+            duration_s: self.scene.loading.indentation_time_s,
             ..Default::default()
         };
         settings.newton.max_iterations = self.scene.numerics.max_iterations;

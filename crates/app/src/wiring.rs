@@ -52,6 +52,12 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
     if !(hb.is_finite() && hb > 0.0) {
         return Err(AppError::Invalid(format!("block.height_um must be positive, got {hb}")));
     }
+    let t = scene.loading.indentation_time_s;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(AppError::Invalid(format!(
+            "loading.indentation_time_s must be positive, got {t}"
+        )));
+    }
     if !scene.temperature_c.is_finite() {
         return Err(AppError::Invalid("temperature_c must be a number".into()));
     }
@@ -79,7 +85,7 @@ pub fn mesh_settings(scene: &Scene, period: f64) -> MeshSettings {
 
 /// The material law of a scene.
 pub fn material(scene: &Scene) -> Result<Box<dyn Constitutive>, AppError> {
-    Ok(scene.material.build()?)
+    Ok(scene.material.build(scene.temperature_c, scene.base_dir.as_deref())?)
 }
 
 /// The linear solver of a scene.

@@ -121,3 +121,50 @@ fn help_describes_the_commands() {
         assert!(out.contains(word), "--help lacks '{word}': {out}");
     }
 }
+
+#[test]
+fn curves_writes_master_curves_of_a_material_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let material = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/one_term_example.ron");
+    let o = hysfric(&["curves", material, "--temps", "-50,25,150", "--out", "c"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("c/curves.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("temperature_C,frequency_Hz,storage_MPa,loss_MPa,tan_delta")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3 * 241);
+    assert!((rows[0][1] - 1e-8).abs() < 1e-20 && (rows[240][1] - 1e16).abs() < 1e4);
+    // The one-term rubber: E' from E∞ = 10 MPa to E0 = 100 MPa, tan δ = E''/E'.
+    for r in &rows {
+        assert!(r[2] > 9.99 && r[2] < 100.01 && (r[4] - r[3] / r[2]).abs() < 1e-6 * r[4].max(1e-12));
+    }
+    let svg = std::fs::read_to_string(dir.path().join("c/curves.svg")).unwrap();
+    assert!(svg.contains("100 Hz") && svg.contains("900 Hz") && svg.contains("150 °C"));
+    // A temperature below the WLF singularity is a clear error.
+    let o = hysfric(&["curves", material, "--temps", "-100"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("singularity"), "{}", stderr(&o));
+}
+
+#[test]
+fn viscoelastic_material_files_run_in_scenes() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.ron");
+    let material = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/one_term_example.ron");
+    std::fs::write(
+        &scene,
+        format!(
+            "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 1.0), material: File(path: \"{material}\"), temperature_c: -40.0, mesh: (contact_size_um: 1.0), loading: (pressure_mpa: 0.5))"
+        ),
+    )
+    .unwrap();
+    let o = hysfric(&["run", "s.ron", "--out", "v"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("viscoelastic") && out.contains("1 Prony terms"), "{out}");
+}

@@ -31,6 +31,9 @@ pub struct IndentationSettings {
     pub max_cutbacks: usize,
     /// Newton iterations allowed for the direct attempt at the full load (default 8; 0 = skip).
     pub direct_attempt_iterations: usize,
+    /// Duration of the indentation, s (default 0.2): each increment's time step is its share
+    /// of the load (for rate-dependent laws).
+    pub duration_s: f64,
     /// Relative residual tolerance, scaled by the total load (default 1e-8).
     pub relative_tolerance: f64,
     /// Newton settings (tolerances are overwritten from the load and mesh scales).
@@ -43,6 +46,7 @@ impl Default for IndentationSettings {
             initial_increments: 4,
             max_cutbacks: 12,
             direct_attempt_iterations: 8,
+            duration_s: 0.2,
             relative_tolerance: 1e-8,
             newton: NewtonSettings::default(),
         }
@@ -118,6 +122,7 @@ pub fn indent(
         let mut u = vec![0.0; n];
         rigid_translation(model, &mut u, -estimate);
         model.load = total;
+        model.dt = settings.duration_s;
         let mut direct = ns;
         direct.max_iterations = settings.direct_attempt_iterations;
         match newton::solve(model, solver, &mut matrix, &mut u, &[], &direct) {
@@ -133,9 +138,9 @@ pub fn indent(
             }
         }
     }
-
     let mut delta = 0.02 * estimate;
     model.load = 0.0;
+    model.dt = 0.05 * settings.duration_s;
     let mut u = vec![0.0; n];
     let mut reaction = 0.0;
     for attempt in 0..40 {
@@ -179,6 +184,7 @@ pub fn indent(
     while factor < 1.0 {
         let target = (factor + increment).min(1.0);
         model.load = target * total;
+        model.dt = (target - factor) * settings.duration_s;
         let mut trial = u.clone();
         match newton::solve(model, solver, &mut matrix, &mut trial, &[], &ns) {
             Ok(c) => {
@@ -221,8 +227,9 @@ fn finish(
 ) -> Result<(Vec<f64>, IndentationReport), FeError> {
     // 3. Augmented Lagrange: Uzawa loops until the penetration meets the tolerance and the
     //    multipliers have settled (relative change below MULTIPLIER_TOLERANCE), so that the
-    //    answer does not depend on the penalty.
-    report.max_penetration = max_penetration(model, &u);
+    //    answer does not depend on the penalty.    report.max_penetration = max_penetration(model, &u);
+    // Augmentation changes the contact forces at a fixed load: an instantaneous response.
+    model.dt = 0.0;
     if let Some(tol) = model.contact.as_deref().and_then(|c| c.penetration_tolerance()) {
         let max_aug = model.contact.as_deref().map_or(0, |c| c.max_augmentations());
         loop {

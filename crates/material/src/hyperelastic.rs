@@ -39,6 +39,12 @@ impl MooneyRivlin {
 
     /// Isochoric energy, `P` and `A` at `f`.
     pub fn response(&self, f: &Matrix2<f64>) -> Result<IsochoricResponse, ConstitutiveError> {
+        self.response_with_out_of_plane(f).map(|(r, _)| r)
+    }
+
+    /// As [`MooneyRivlin::response`], with the out-of-plane second Piola–Kirchhoff stress
+    /// `S33 = 2 ∂W/∂C33 = 2 (W_1 + W_2 (I1 − 1) + W_J J/2)` (MPa) of the isochoric part.
+    pub fn response_with_out_of_plane(&self, f: &Matrix2<f64>) -> Result<(IsochoricResponse, f64), ConstitutiveError> {
         let inv = invariants(f);
         let [i1, i2, j] = inv.values;
         if j <= 0.0 || j.is_nan() {
@@ -48,21 +54,26 @@ impl MooneyRivlin {
         let j23 = j.powf(-2.0 / 3.0);
         let j43 = j23 * j23;
         let w = c10 * (j23 * i1 - 3.0) + c01 * (j43 * i2 - 3.0);
+        let (w_1, w_2) = (c10 * j23, c01 * j43);
         let w_j = -(2.0 / 3.0) * c10 * j23 * i1 / j - (4.0 / 3.0) * c01 * j43 * i2 / j;
         let w_1j = -(2.0 / 3.0) * c10 * j23 / j;
         let w_2j = -(4.0 / 3.0) * c01 * j43 / j;
         let w_jj = (10.0 / 9.0) * c10 * j23 * i1 / (j * j) + (28.0 / 9.0) * c01 * j43 * i2 / (j * j);
         let (stress, tangent) = chain_rule(
             &inv,
-            [c10 * j23, c01 * j43, w_j],
+            [w_1, w_2, w_j],
             [[0.0, 0.0, w_1j], [0.0, 0.0, w_2j], [w_1j, w_2j, w_jj]],
         );
-        Ok(IsochoricResponse {
-            stress,
-            tangent,
-            stored_energy: w,
-            dissipation: 0.0,
-        })
+        let s33 = 2.0 * (w_1 + w_2 * (i1 - 1.0) + 0.5 * w_j * j);
+        Ok((
+            IsochoricResponse {
+                stress,
+                tangent,
+                stored_energy: w,
+                dissipation: 0.0,
+            },
+            s33,
+        ))
     }
 }
 
@@ -167,7 +178,12 @@ mod tests {
         let m = NeoHooke::new(0.5, 1e4).unwrap();
         let g = 1e-6;
         let r = m.0.response(&Matrix2::new(1.0, g, 0.0, 1.0)).unwrap();
-        assert!((r.stress[(0, 1)] / g - 1.0).abs() < 1e-5);
+        assert!((r.stress[(0, 1)] / g - 1.0).abs() < 1e-5); // Out-of-plane stress of a uniaxial plane-strain extension: S33 ≈ 2G dev ε33 = −2G e/3.
+        let e = 1e-6;
+        let (_, s33) =
+            m.0.response_with_out_of_plane(&Matrix2::new(1.0 + e, 0.0, 0.0, 1.0))
+                .unwrap();
+        assert!((s33 / (-2.0 * e / 3.0) - 1.0).abs() < 1e-4, "{s33}");
         // Unstressed reference state.
         assert!(m.0.response(&Matrix2::identity()).unwrap().stress.norm() < 1e-14);
     }

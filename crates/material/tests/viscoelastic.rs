@@ -1,0 +1,285 @@
+//! Verification of the finite-strain generalized Maxwell law: consistent tangent, small-strain
+//! limits (relaxation, sinusoidal dissipation, E' and tan δ), objectivity, the relaxed and
+//! instantaneous limits, energy balance, and no NaN on hard cases.
+
+use fe_core::Constitutive;
+use material::linear_viscoelastic::LinearViscoelastic;
+use material::prony::{PronySeries, PronyTerm};
+use material::tangent_check::tangent_check_from;
+use material::{MooneyRivlin, Viscoelastic};
+use nalgebra::{Matrix2, Rotation2};
+use std::f64::consts::{PI, TAU};
+
+fn law(terms: &[PronyTerm], bulk: f64) -> Viscoelastic {
+    Viscoelastic::new(
+        MooneyRivlin::new(8.0, 2.0, bulk).unwrap(),
+        PronySeries::new(terms).unwrap(),
+        None,
+        25.0,
+    )
+    .unwrap()
+}
+
+/// n terms log-spaced over `decades` decades starting at 1e-12 s, fractions summing to 0.95.
+fn spectrum(n: usize, decades: f64) -> Vec<PronyTerm> {
+    (0..n)
+        .map(|i| PronyTerm {
+            fraction: 0.95 / n as f64,
+            tau_s: 1e-12 * 10f64.powf(decades * i as f64 / (n.max(2) - 1) as f64),
+        })
+        .collect()
+}
+
+fn linear(l: &Viscoelastic) -> LinearViscoelastic {
+    LinearViscoelastic {
+        shear: l.instantaneous_shear_modulus(),
+        bulk: 1e12,
+        prony: l.prony().clone(),
+        shift: None,
+    }
+}
+
+/// Steps `law` through deformation gradients `fs` with time step `dt`; returns the responses.
+fn drive(l: &Viscoelastic, fs: &[Matrix2<f64>], dt: f64) -> (Vec<fe_core::IsochoricResponse>, Vec<f64>) {
+    let mut h = vec![0.0; l.history_len()];
+    let mut hn = h.clone();
+    let mut out = Vec::new();
+    for f in fs {
+        out.push(l.isochoric(f, dt, &h, &mut hn).unwrap());
+        std::mem::swap(&mut h, &mut hn);
+    }
+    (out, h)
+}
+
+#[test]
+fn algorithmic_tangent_matches_finite_differences() {
+    let states = [
+        Matrix2::new(2.0, 0.0, 0.0, 0.6),
+        Matrix2::new(0.5, 0.0, 0.0, 1.8),
+        Matrix2::new(1.0, 0.8, 0.0, 1.0),
+        Matrix2::new(1.2, -0.3, 0.2, 0.9),
+    ];
+    for terms in [
+        vec![PronyTerm {
+            fraction: 0.9,
+            tau_s: 1.0,
+        }],
+        spectrum(40, 24.0),
+    ] {
+        let l = law(&terms, 1e4);
+        for ratio in [1e-6, 1e-3, 1.0, 1e3, 1e6] {
+            // dt relative to the (middle) relaxation time.
+            let dt = ratio * terms[terms.len() / 2].tau_s;
+            // A non-trivial history: one step to a different state first.
+            let (_, old) = drive(&l, &[Matrix2::new(1.1, 0.1, -0.05, 0.95)], dt);
+            for f in &states {
+                let err = tangent_check_from(&l, f, dt, 1e-6, &old);
+                assert!(err < 1e-6, "{} terms, Δt/τ = {ratio:e}, F = {f}: {err:e}", terms.len());
+            }
+        }
+    }
+}
+
+#[test]
+fn small_strain_relaxation_reproduces_e_of_t() {
+    let terms = vec![
+        PronyTerm {
+            fraction: 0.5,
+            tau_s: 1e-3,
+        },
+        PronyTerm {
+            fraction: 0.3,
+            tau_s: 1e-1,
+        },
+        PronyTerm {
+            fraction: 0.15,
+            tau_s: 10.0,
+        },
+    ];
+    let l = law(&terms, 1e9);
+    let lv = linear(&l);
+    let eps = 1e-5;
+    // Isochoric plane-strain extension: σ11 − σ22 = 4 G(t) ε; for an incompressible solid under
+    // uniaxial stress that is (4/3) E(t).
+    let f = Matrix2::new(1.0 + eps, 0.0, 0.0, 1.0 / (1.0 + eps));
+    let mut h = vec![0.0; l.history_len()];
+    let mut hn = h.clone();
+    let r0 = l.isochoric(&f, 0.0, &h, &mut hn).unwrap();
+    std::mem::swap(&mut h, &mut hn);
+    let measured0 = 0.75 * (r0.stress[(0, 0)] - r0.stress[(1, 1)]) / eps;
+    assert!((measured0 / lv.relaxation_modulus(0.0, 25.0).unwrap() - 1.0).abs() < 1e-3);
+    let mut t = 0.0;
+    for dt in [1e-4, 1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0] {
+        let r = l.isochoric(&f, dt, &h, &mut hn).unwrap();
+        std::mem::swap(&mut h, &mut hn);
+        t += dt;
+        let measured = 0.75 * (r.stress[(0, 0)] - r.stress[(1, 1)]) / eps;
+        let exact = lv.relaxation_modulus(t, 25.0).unwrap();
+        assert!(
+            (measured / exact - 1.0).abs() < 1e-3,
+            "t = {t}: E = {measured} vs {exact}"
+        );
+    }
+}
+
+#[test]
+fn sinusoidal_shear_dissipates_pi_gamma2_g_loss_and_gives_e_prime_and_tan_delta() {
+    for (tau, omega) in [(1e-2, 30.0), (1e-2, 100.0), (1e-2, 400.0)] {
+        let l = law(
+            &[PronyTerm {
+                fraction: 0.8,
+                tau_s: tau,
+            }],
+            1e9,
+        );
+        let lv = linear(&l);
+        let f_hz = omega / TAU;
+        let gamma0 = 1e-4;
+        let (steps, cycles) = (400, 12);
+        let dt = TAU / omega / steps as f64;
+        let fs: Vec<Matrix2<f64>> = (1..=steps * cycles)
+            .map(|k| Matrix2::new(1.0, gamma0 * (omega * dt * k as f64).sin(), 0.0, 1.0))
+            .collect();
+        let (out, _) = drive(&l, &fs, dt);
+        let last = &out[steps * (cycles - 1)..];
+        let dissipated: f64 = last.iter().map(|r| r.dissipation).sum();
+        let (g_storage, g_loss) = lv.shear_modulus(f_hz, 25.0).unwrap();
+        let expected = PI * gamma0 * gamma0 * g_loss;
+        assert!(
+            (dissipated / expected - 1.0).abs() < 5e-3,
+            "ω = {omega}: {dissipated:e} vs {expected:e}"
+        );
+        // Amplitude and phase of σ12 = γ0 (G' sin ωt + G'' cos ωt).
+        let (mut a, mut b) = (0.0, 0.0);
+        for (k, r) in last.iter().enumerate() {
+            let phase = omega * dt * (steps * (cycles - 1) + k + 1) as f64;
+            a += r.stress[(0, 1)] * phase.sin() * 2.0 / steps as f64;
+            b += r.stress[(0, 1)] * phase.cos() * 2.0 / steps as f64;
+        }
+        let (gs, gl) = (a / gamma0, b / gamma0);
+        assert!(
+            (gs / g_storage - 1.0).abs() < 5e-3 && (gl / g_loss - 1.0).abs() < 5e-3,
+            "G' {gs} vs {g_storage}, G'' {gl} vs {g_loss}"
+        );
+        // Incompressible: E' = 3 G', tan δ(E) = tan δ(G).
+        let e = lv.tensile_modulus(f_hz, 25.0).unwrap();
+        assert!((3.0 * gs / e.storage - 1.0).abs() < 5e-3);
+        assert!(((gl / gs) / e.tan_delta() - 1.0).abs() < 5e-3);
+    }
+}
+
+#[test]
+fn energy_balance_closes_at_small_strain() {
+    let l = law(
+        &spectrum(10, 8.0)
+            .iter()
+            .map(|t| PronyTerm {
+                tau_s: t.tau_s * 1e10,
+                ..*t
+            })
+            .collect::<Vec<_>>(),
+        1e9,
+    );
+    let (steps, dt) = (2000, 1e-3);
+    let fs: Vec<Matrix2<f64>> = (1..=steps)
+        .map(|k| {
+            let t = k as f64 * dt;
+            Matrix2::new(
+                1.0 + 1e-4 * (7.0 * t).sin(),
+                1e-4 * (3.0 * t).sin() * t,
+                0.0,
+                1.0 - 5e-5 * t,
+            )
+        })
+        .collect();
+    let (out, _) = drive(&l, &fs, dt);
+    // External work ∫ P : dF (trapezoid).
+    let mut work = 0.0;
+    let mut f_prev = Matrix2::identity();
+    let mut p_prev = Matrix2::zeros();
+    let mut dissipated = 0.0;
+    for (f, r) in fs.iter().zip(&out) {
+        work += 0.5 * ((p_prev + r.stress).component_mul(&(f - f_prev))).sum();
+        f_prev = *f;
+        p_prev = r.stress;
+        dissipated += r.dissipation;
+    }
+    let stored = out.last().unwrap().stored_energy;
+    let balance = (work - stored - dissipated) / work.abs();
+    assert!(
+        dissipated > 0.05 * work,
+        "the path should dissipate: {dissipated:e} of {work:e}"
+    );
+    assert!(
+        balance.abs() < 1e-3,
+        "work {work:e}, stored {stored:e}, dissipated {dissipated:e}: {balance:e}"
+    );
+}
+
+#[test]
+fn viscoelastic_law_is_objective() {
+    let l = law(&spectrum(5, 6.0), 1e4);
+    let f1 = Matrix2::new(1.2, 0.2, -0.1, 0.9);
+    let f2 = Matrix2::new(1.3, 0.1, 0.05, 0.85);
+    let (_, old) = drive(&l, &[f1], 1e-9);
+    let mut hn = vec![0.0; l.history_len()];
+    let r = l.isochoric(&f2, 1e-8, &old, &mut hn).unwrap();
+    let q = Rotation2::new(0.9).into_inner();
+    let rq = l.isochoric(&(q * f2), 1e-8, &old, &mut hn).unwrap();
+    assert!((rq.stored_energy - r.stored_energy).abs() < 1e-12 * r.stored_energy.abs().max(1.0));
+    assert!((rq.stress - q * r.stress).norm() < 1e-10 * r.stress.norm());
+    assert!((rq.dissipation - r.dissipation).abs() < 1e-12 * r.dissipation.abs().max(1e-12));
+}
+
+#[test]
+fn relaxed_and_instantaneous_limits() {
+    let terms = spectrum(10, 6.0);
+    let l = law(&terms, 1e4);
+    let base = MooneyRivlin::new(8.0, 2.0, 1e4)
+        .unwrap()
+        .response(&Matrix2::new(1.3, 0.2, 0.0, 0.8))
+        .unwrap();
+    let f = Matrix2::new(1.3, 0.2, 0.0, 0.8);
+    // Δt ≪ all τ: the instantaneous response W0.
+    let (fast, _) = drive(&l, &[f], 1e-20);
+    assert!((fast[0].stress - base.stress).norm() < 1e-6 * base.stress.norm());
+    // The branch energies |dev Q|²/(4 G_i) are the small-strain measure: at small strain the
+    // instantaneous stored energy is W0.
+    let small = Matrix2::new(1.0 + 1e-4, 2e-4, 0.0, 1.0 - 1e-4);
+    let w0 = MooneyRivlin::new(8.0, 2.0, 1e4)
+        .unwrap()
+        .response(&small)
+        .unwrap()
+        .stored_energy;
+    let (fast_small, _) = drive(&l, &[small], 1e-20);
+    assert!(
+        (fast_small[0].stored_energy / w0 - 1.0).abs() < 1e-3,
+        "{} vs {w0}",
+        fast_small[0].stored_energy
+    );
+    // Then Δt ≫ all τ: the relaxed response e∞ W0.
+    let (slow, _) = drive(&l, &[f, f], 1e12);
+    let e_inf = l.prony().relaxed_fraction();
+    assert!((slow[1].stress - e_inf * base.stress).norm() < 1e-9 * base.stress.norm());
+    assert!((slow[1].stored_energy / (e_inf * base.stored_energy) - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn hard_cases_give_no_nan() {
+    let terms = spectrum(40, 24.0);
+    let l = law(&terms, 1e4 * 20.0);
+    for f in [
+        Matrix2::new(0.5, 0.0, 0.0, 1.0),
+        Matrix2::new(2.0, 0.0, 0.0, 1.0),
+        Matrix2::new(0.7, 0.3, -0.2, 0.75),
+    ] {
+        for dt in [0.0, 1e-15, 1e-12, 1e-6, 1.0, 1e6, 1e12, 1e15] {
+            let (out, h) = drive(&l, &[Matrix2::identity(), f, f], dt);
+            for r in &out {
+                assert!(r.stress.iter().all(|v| v.is_finite()) && r.tangent.iter().all(|v| v.is_finite()));
+                assert!(r.stored_energy.is_finite() && r.dissipation.is_finite() && r.dissipation >= -1e-12);
+            }
+            assert!(h.iter().all(|v| v.is_finite()));
+        }
+    }
+}
