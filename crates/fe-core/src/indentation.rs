@@ -227,7 +227,8 @@ fn finish(
 ) -> Result<(Vec<f64>, IndentationReport), FeError> {
     // 3. Augmented Lagrange: Uzawa loops until the penetration meets the tolerance and the
     //    multipliers have settled (relative change below MULTIPLIER_TOLERANCE), so that the
-    //    answer does not depend on the penalty.    report.max_penetration = max_penetration(model, &u);
+    //    answer does not depend on the penalty.
+    report.max_penetration = max_penetration(model, &u);
     // Augmentation changes the contact forces at a fixed load: an instantaneous response.
     model.dt = 0.0;
     if let Some(tol) = model.contact.as_deref().and_then(|c| c.penetration_tolerance()) {
