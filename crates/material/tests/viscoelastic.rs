@@ -161,6 +161,23 @@ fn sinusoidal_shear_dissipates_pi_gamma2_g_loss_and_gives_e_prime_and_tan_delta(
             (gs / g_storage - 1.0).abs() < 5e-3 && (gl / g_loss - 1.0).abs() < 5e-3,
             "G' {gs} vs {g_storage}, G'' {gl} vs {g_loss}"
         );
+        // Plane-strain isochoric extension ε11 = −ε22 = ε0 sin ωt: |dev ε|² = 2ε², so a cycle
+        // dissipates 4π G'' ε0² = (4/3) π ε0² E''(ω) (the plane-strain form of π ε0² E'').
+        let eps0 = 1e-4;
+        let fe: Vec<Matrix2<f64>> = (1..=steps * cycles)
+            .map(|k| {
+                let e = eps0 * (omega * dt * k as f64).sin();
+                Matrix2::new(1.0 + e, 0.0, 0.0, 1.0 / (1.0 + e))
+            })
+            .collect();
+        let (oute, _) = drive(&l, &fe, dt);
+        let de: f64 = oute[steps * (cycles - 1)..].iter().map(|r| r.dissipation).sum();
+        let e_loss = lv.tensile_modulus(f_hz, 25.0).unwrap().loss;
+        let expected_e = 4.0 / 3.0 * PI * eps0 * eps0 * e_loss;
+        assert!(
+            (de / expected_e - 1.0).abs() < 5e-3,
+            "extension ω = {omega}: {de:e} vs {expected_e:e}"
+        );
         // Incompressible: E' = 3 G', tan δ(E) = tan δ(G).
         let e = lv.tensile_modulus(f_hz, 25.0).unwrap();
         assert!((3.0 * gs / e.storage - 1.0).abs() < 5e-3);
@@ -266,20 +283,22 @@ fn relaxed_and_instantaneous_limits() {
 
 #[test]
 fn hard_cases_give_no_nan() {
-    let terms = spectrum(40, 24.0);
-    let l = law(&terms, 1e4 * 20.0);
-    for f in [
-        Matrix2::new(0.5, 0.0, 0.0, 1.0),
-        Matrix2::new(2.0, 0.0, 0.0, 1.0),
-        Matrix2::new(0.7, 0.3, -0.2, 0.75),
-    ] {
-        for dt in [0.0, 1e-15, 1e-12, 1e-6, 1.0, 1e6, 1e12, 1e15] {
-            let (out, h) = drive(&l, &[Matrix2::identity(), f, f], dt);
-            for r in &out {
-                assert!(r.stress.iter().all(|v| v.is_finite()) && r.tangent.iter().all(|v| v.is_finite()));
-                assert!(r.stored_energy.is_finite() && r.dissipation.is_finite() && r.dissipation >= -1e-12);
+    for n in [40, 100] {
+        let terms = spectrum(n, 24.0);
+        let l = law(&terms, 1e4 * 20.0);
+        for f in [
+            Matrix2::new(0.5, 0.0, 0.0, 1.0),
+            Matrix2::new(2.0, 0.0, 0.0, 1.0),
+            Matrix2::new(0.7, 0.3, -0.2, 0.75),
+        ] {
+            for dt in [0.0, 1e-15, 1e-12, 1e-6, 1.0, 1e6, 1e12, 1e15] {
+                let (out, h) = drive(&l, &[Matrix2::identity(), f, f], dt);
+                for r in &out {
+                    assert!(r.stress.iter().all(|v| v.is_finite()) && r.tangent.iter().all(|v| v.is_finite()));
+                    assert!(r.stored_energy.is_finite() && r.dissipation.is_finite() && r.dissipation >= -1e-12);
+                }
+                assert!(h.iter().all(|v| v.is_finite()));
             }
-            assert!(h.iter().all(|v| v.is_finite()));
         }
     }
 }
