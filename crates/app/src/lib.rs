@@ -7,6 +7,7 @@
 
 pub mod curves;
 pub mod error;
+pub mod fit_cmd;
 pub mod output;
 pub mod overrides;
 pub mod scene;

@@ -5,8 +5,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
+use hysfric::fit_cmd::{run_fit, FitRequest};
 use hysfric::output::{human_summary, write_run};
 use hysfric::{AppError, Scene, Simulation};
+use material::fit_pipeline::Window;
+use material::prony_fit::FitTarget;
 
 /// hysfric — finite-element prediction of the hysteretic part of rubber friction.
 ///
@@ -63,6 +66,42 @@ enum Command {
         )]
         temps: Vec<f64>,
         /// Output directory [default: out/<material name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Fit a Prony series to DMTA data (isotherms or a master curve) and write a material file.
+    ///
+    /// Isotherms (temperature_C,frequency_Hz,storage_MPa,loss_MPa) are shifted into a master
+    /// curve at --tref and a WLF law is fitted; a master curve (frequency_Hz,storage_MPa,loss_MPa)
+    /// is taken as it is. Writes MATERIAL.ron, MATERIAL.fit.md (the report) and MATERIAL.fit.svg.
+    Fit {
+        /// DMTA CSV file.
+        data: PathBuf,
+        /// Number of Prony terms.
+        #[arg(long, default_value_t = 40)]
+        terms: usize,
+        /// What to fit: storage (E' only), tan-delta, or both (E' and tan δ jointly).
+        #[arg(long, default_value = "both")]
+        target: String,
+        /// Reference temperature of the master curve, °C.
+        #[arg(long, allow_hyphen_values = true)]
+        tref: f64,
+        /// Frequency window of interest LO,HI (Hz) where the fit must be best.
+        #[arg(long, value_delimiter = ',')]
+        window_hz: Option<Vec<f64>>,
+        /// Temperatures (°C) at which the window applies [default: tref].
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        temps: Vec<f64>,
+        /// Weight of tan δ against E' in a joint fit.
+        #[arg(long, default_value_t = 3.0)]
+        weight: f64,
+        /// Bulk modulus of the rubber, MPa (does not relax).
+        #[arg(long, default_value_t = 2000.0)]
+        bulk_mpa: f64,
+        /// Optimise the relaxation times too (slower; default: log-spaced over the data's span).
+        #[arg(long)]
+        free_times: bool,
+        /// Material file to write [default: out/<data>_<target><terms>.ron].
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -151,6 +190,65 @@ fn run(cli: Cli) -> Result<(), AppError> {
                 }
             }
             println!("written   {}/curves.csv, {}/curves.svg", dir.display(), dir.display());
+        }
+        Command::Fit {
+            data,
+            terms,
+            target,
+            tref,
+            window_hz,
+            temps,
+            weight,
+            bulk_mpa,
+            free_times,
+            out,
+        } => {
+            let target = match target.as_str() {
+                "storage" => FitTarget::Storage,
+                "tan-delta" => FitTarget::TanDelta,
+                "both" => FitTarget::Both,
+                other => {
+                    return Err(AppError::Invalid(format!(
+                        "--target {other}: use storage, tan-delta or both"
+                    )))
+                }
+            };
+            let stem = data
+                .file_stem()
+                .map_or("fit".into(), |n| n.to_string_lossy().to_string());
+            let tname = match target {
+                FitTarget::Storage => "storage",
+                FitTarget::TanDelta => "tandelta",
+                FitTarget::Both => "joint",
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}_{tname}{terms}.ron")));
+            let window = match window_hz.as_deref() {
+                None => None,
+                Some([lo, hi]) => Some(Window {
+                    lo_hz: *lo,
+                    hi_hz: *hi,
+                    temps_c: temps.clone(),
+                }),
+                Some(_) => return Err(AppError::Invalid("--window-hz takes two frequencies: LO,HI".into())),
+            };
+            let req = FitRequest {
+                data,
+                terms,
+                target,
+                tref_c: tref,
+                window,
+                weight,
+                bulk_mpa,
+                free_times,
+                out: out.clone(),
+            };
+            let o = run_fit(&req)?;
+            print!("{}", hysfric::fit_cmd::report(&req, &o));
+            println!(
+                "
+written   {} (+ .fit.md, .fit.svg)",
+                out.display()
+            );
         }
         Command::Bench {
             scene,

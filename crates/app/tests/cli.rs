@@ -168,3 +168,39 @@ fn viscoelastic_material_files_run_in_scenes() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("viscoelastic") && out.contains("1 Prony terms"), "{out}");
 }
+
+#[test]
+fn fit_writes_a_usable_material_and_reports_bad_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/epdm_isotherms.csv");
+    let o = hysfric(
+        &[
+            "fit", data, "--tref", "-45", "--terms", "20", "--target", "both", "--out", "m/f.ron",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("C1 =") && out.contains("RMS E' error") && out.contains("Trade-off"),
+        "{out}"
+    );
+    for f in ["m/f.ron", "m/f.fit.md", "m/f.fit.svg"] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+    // The material file works in `curves`.
+    let o = hysfric(&["curves", "m/f.ron", "--temps", "25", "--out", "c"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Bad data: file, line and problem.
+    std::fs::write(
+        dir.path().join("bad.csv"),
+        "frequency_Hz,storage_MPa,loss_MPa\n1,10,1\n2,ten,1\n",
+    )
+    .unwrap();
+    let o = hysfric(&["fit", "bad.csv", "--tref", "0"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("bad.csv:3") && err.contains("not a number"), "{err}");
+    let o = hysfric(&["fit", data, "--tref", "-45", "--target", "loss"], dir.path());
+    assert!(stderr(&o).contains("use storage, tan-delta or both"));
+}

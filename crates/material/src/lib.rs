@@ -8,12 +8,16 @@
 //! them; [`tangent_check`] compares any law's tangent with finite differences of its stress;
 //! [`spec`] reads scene and material files (RON).
 
+pub mod dmta;
 pub mod elastic;
 pub mod error;
+pub mod fit_pipeline;
 pub mod hyperelastic;
 pub mod invariants;
 pub mod linear_viscoelastic;
+pub mod master_curve;
 pub mod prony;
+pub mod prony_fit;
 pub mod shift;
 pub mod spec;
 pub mod tangent_check;

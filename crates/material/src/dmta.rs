@@ -1,0 +1,204 @@
+//! DMTA data: frequency sweeps at several temperatures (isotherms) or a ready master curve,
+//! read from CSV (`#` starts a comment line; the first other line names the columns).
+//!
+//! Isotherms: `temperature_C,frequency_Hz,storage_MPa,loss_MPa`; master curve:
+//! `frequency_Hz,storage_MPa,loss_MPa` (extra columns such as `tan_delta` are ignored).
+
+use std::path::Path;
+
+use crate::error::MaterialError;
+
+/// One measured point (tensile moduli, MPa).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DmtaPoint {
+    /// Frequency, Hz (reduced frequency in a master curve).
+    pub frequency_hz: f64,
+    /// Storage modulus E', MPa.
+    pub storage_mpa: f64,
+    /// Loss modulus E'', MPa.
+    pub loss_mpa: f64,
+}
+
+impl DmtaPoint {
+    /// tan δ = E''/E'.
+    pub fn tan_delta(&self) -> f64 {
+        self.loss_mpa / self.storage_mpa
+    }
+}
+
+/// A frequency sweep at one temperature, frequencies increasing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Isotherm {
+    /// Temperature, °C.
+    pub temperature_c: f64,
+    /// Points.
+    pub points: Vec<DmtaPoint>,
+}
+
+/// What a DMTA file holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DmtaData {
+    /// Isotherms, temperatures increasing.
+    Isotherms(Vec<Isotherm>),
+    /// A master curve at an unknown (user-given) reference temperature.
+    Master(Vec<DmtaPoint>),
+}
+
+fn err(origin: &str, line: usize, what: impl std::fmt::Display) -> MaterialError {
+    MaterialError::Invalid(format!("{origin}:{line}: {what}"))
+}
+
+/// Parses DMTA CSV text (`origin` names the file in errors).
+pub fn parse_dmta(text: &str, origin: &str) -> Result<DmtaData, MaterialError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (hline, header) = lines
+        .next()
+        .ok_or_else(|| err(origin, 1, "no header line (e.g. frequency_Hz,storage_MPa,loss_MPa)"))?;
+    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+    let col = |name: &str| names.iter().position(|n| n.eq_ignore_ascii_case(name));
+    let (f, e1, e2) = match (col("frequency_Hz"), col("storage_MPa"), col("loss_MPa")) {
+        (Some(f), Some(a), Some(b)) => (f, a, b),
+        _ => return Err(err(
+            origin,
+            hline + 1,
+            format!(
+                "missing columns: need frequency_Hz, storage_MPa, loss_MPa (and temperature_C for isotherms); found {}",
+                names.join(", ")
+            ),
+        )),
+    };
+    let t = col("temperature_C");
+    let mut rows: Vec<(Option<f64>, DmtaPoint, usize)> = Vec::new();
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |c: usize, name: &str| -> Result<f64, MaterialError> {
+            let cell = cells
+                .get(c)
+                .ok_or_else(|| err(origin, i + 1, format!("missing value for {name}")))?;
+            cell.parse::<f64>()
+                .map_err(|_| err(origin, i + 1, format!("{name} '{cell}' is not a number")))
+        };
+        let p = DmtaPoint {
+            frequency_hz: get(f, "frequency_Hz")?,
+            storage_mpa: get(e1, "storage_MPa")?,
+            loss_mpa: get(e2, "loss_MPa")?,
+        };
+        for (name, v) in [
+            ("frequency_Hz", p.frequency_hz),
+            ("storage_MPa", p.storage_mpa),
+            ("loss_MPa", p.loss_mpa),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(origin, i + 1, format!("{name} must be positive, got {v}")));
+            }
+        }
+        let temp = match t {
+            Some(c) => Some(get(c, "temperature_C")?),
+            None => None,
+        };
+        rows.push((temp, p, i + 1));
+    }
+    if rows.is_empty() {
+        return Err(err(origin, hline + 1, "no data rows"));
+    }
+    let check_sorted = |pts: &[(DmtaPoint, usize)]| -> Result<(), MaterialError> {
+        for w in pts.windows(2) {
+            if w[1].0.frequency_hz == w[0].0.frequency_hz {
+                return Err(err(
+                    origin,
+                    w[1].1,
+                    format!("duplicate frequency {} Hz", w[1].0.frequency_hz),
+                ));
+            }
+            if w[1].0.frequency_hz < w[0].0.frequency_hz {
+                return Err(err(
+                    origin,
+                    w[1].1,
+                    "frequencies must increase (within each temperature)",
+                ));
+            }
+        }
+        Ok(())
+    };
+    if t.is_none() {
+        let pts: Vec<(DmtaPoint, usize)> = rows.iter().map(|r| (r.1, r.2)).collect();
+        check_sorted(&pts)?;
+        return Ok(DmtaData::Master(pts.into_iter().map(|p| p.0).collect()));
+    }
+    let mut temps: Vec<f64> = rows.iter().filter_map(|r| r.0).collect();
+    temps.sort_by(f64::total_cmp);
+    temps.dedup();
+    let mut isotherms = Vec::new();
+    for temp in temps {
+        let pts: Vec<(DmtaPoint, usize)> = rows.iter().filter(|r| r.0 == Some(temp)).map(|r| (r.1, r.2)).collect();
+        check_sorted(&pts)?;
+        isotherms.push(Isotherm {
+            temperature_c: temp,
+            points: pts.into_iter().map(|p| p.0).collect(),
+        });
+    }
+    Ok(DmtaData::Isotherms(isotherms))
+}
+
+/// Reads a DMTA CSV file.
+pub fn read_dmta(path: &Path) -> Result<DmtaData, MaterialError> {
+    let text = std::fs::read_to_string(path).map_err(|e| MaterialError::Invalid(format!("{}: {e}", path.display())))?;
+    parse_dmta(&text, &path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dmta_csv_works() {
+        let d = parse_dmta(
+            "# c\ntemperature_C,frequency_Hz,storage_MPa,loss_MPa\n0,1,10,1\n0,10,12,1.5\n5,1,9,0.9\n",
+            "a.csv",
+        )
+        .unwrap();
+        let DmtaData::Isotherms(iso) = d else { panic!() };
+        assert_eq!(iso.len(), 2);
+        assert_eq!(iso[0].points.len(), 2);
+        let m = parse_dmta(
+            "frequency_Hz,storage_MPa,loss_MPa,tan_delta\n1,10,1,0.1\n2,11,1,0.09\n",
+            "m.csv",
+        )
+        .unwrap();
+        assert!(matches!(m, DmtaData::Master(ref p) if p.len() == 2 && (p[0].tan_delta() - 0.1).abs() < 1e-15));
+    }
+
+    #[test]
+    fn dmta_csv_handles_errors() {
+        let cases = [
+            ("frequency_Hz,storage_MPa\n1,2\n", "a.csv:1: missing columns"),
+            (
+                "frequency_Hz,storage_MPa,loss_MPa\n1,x,3\n",
+                "a.csv:2: storage_MPa 'x' is not a number",
+            ),
+            (
+                "frequency_Hz,storage_MPa,loss_MPa\n1,2,-3\n",
+                "a.csv:2: loss_MPa must be positive",
+            ),
+            (
+                "frequency_Hz,storage_MPa,loss_MPa\n# c\n2,2,3\n1,2,3\n",
+                "a.csv:4: frequencies must increase",
+            ),
+            (
+                "frequency_Hz,storage_MPa,loss_MPa\n1,2,3\n1,2,3\n",
+                "a.csv:3: duplicate frequency",
+            ),
+            (
+                "frequency_Hz,storage_MPa,loss_MPa\n1,2\n",
+                "a.csv:2: missing value for loss_MPa",
+            ),
+        ];
+        for (text, msg) in cases {
+            let e = parse_dmta(text, "a.csv").unwrap_err().to_string();
+            assert!(e.contains(msg), "{e} should contain {msg}");
+        }
+    }
+}
