@@ -12,6 +12,7 @@ pub mod output;
 pub mod overrides;
 pub mod scene;
 pub mod simulation;
+pub mod spectral_cmd;
 pub mod svg;
 pub mod wiring;
 

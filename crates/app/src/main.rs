@@ -105,6 +105,37 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Friction master curves µ(v, T) with the spectral (half-plane, small-strain) estimator.
+    ///
+    /// Writes DIR/mu_curves.csv (temperature_C,speed_mm_s,mu,contact_fraction,penetration_um,wall_s)
+    /// and DIR/mu_curves.svg.
+    Spectral {
+        /// Scene file (RON); its surface, material and pressure are used.
+        scene: PathBuf,
+        /// Speed range LO..HI in mm/s, log-spaced.
+        #[arg(long, default_value = "1e-4..1e2")]
+        speeds: String,
+        /// Number of speeds.
+        #[arg(long, default_value_t = 50)]
+        count: usize,
+        /// Temperatures, °C.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "-50,25,150",
+            allow_hyphen_values = true
+        )]
+        temps: Vec<f64>,
+        /// Grid points over the period.
+        #[arg(long, default_value_t = 4096)]
+        points: usize,
+        /// Override a scene key (as for `run`).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+        /// Output directory [default: out/<scene>_spectral].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Time a scene: run it several times and print the median time and its split.
     Bench {
         /// Scene file (RON). Omit it to time the built-in default scene.
@@ -134,6 +165,18 @@ fn run(cli: Cli) -> Result<(), AppError> {
                 .and_then(|p| p.file_stem())
                 .map_or("default".into(), |n| n.to_string_lossy().to_string());
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name));
+            if let hysfric::scene::EstimatorSpec::Spectral { points } = s.estimator {
+                let r = hysfric::spectral_cmd::run(&s, points, &dir)?;
+                println!(
+                    "spectral  µ = {:.5e}, contact fraction {:.4}, penetration {:.4} µm, max pressure {:.4} MPa ({} points, {} active-set iterations, {:.3} s)",
+                    r.mu_spectral, r.contact_fraction, r.penetration_um, r.max_pressure_mpa, r.points, r.active_set_iterations, r.wall_s
+                );
+                println!(
+                    "written   {}/summary.json, contact_pressure.csv, deformed_profile.csv",
+                    dir.display()
+                );
+                return Ok(());
+            }
             let result = Simulation::new(s)?.run()?;
             write_run(&dir, &result)?;
             print!("{}", human_summary(&result));
@@ -248,6 +291,42 @@ fn run(cli: Cli) -> Result<(), AppError> {
                 "
 written   {} (+ .fit.md, .fit.svg)",
                 out.display()
+            );
+        }
+        Command::Spectral {
+            scene,
+            speeds,
+            count,
+            temps,
+            points,
+            overrides,
+            out,
+        } => {
+            let s = Scene::load(&scene, &overrides)?;
+            let name = scene
+                .file_stem()
+                .map_or("scene".into(), |n| n.to_string_lossy().to_string());
+            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{name}_spectral")));
+            let v = hysfric::spectral_cmd::parse_speeds(&speeds, count)?;
+            let t = Instant::now();
+            let all = hysfric::spectral_cmd::master_curves(&s, points, &v, &temps, &dir)?;
+            for temp in &temps {
+                let best = all.iter().filter(|r| r.temperature_c == *temp).fold(
+                    None::<&hysfric::spectral_cmd::SpectralSummary>,
+                    |b, r| match b {
+                        Some(b) if b.mu_spectral >= r.mu_spectral => Some(b),
+                        _ => Some(r),
+                    },
+                );
+                if let Some(b) = best {
+                    println!("{temp:>7} °C: µ max {:.4e} at {:.3e} mm/s", b.mu_spectral, b.speed_mm_s);
+                }
+            }
+            println!(
+                "{} solves of {points} points in {:.2} s; written {}/mu_curves.csv, mu_curves.svg",
+                all.len(),
+                t.elapsed().as_secs_f64(),
+                dir.display()
             );
         }
         Command::Bench {

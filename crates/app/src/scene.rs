@@ -52,6 +52,9 @@ pub struct Scene {
     /// Linear solver and element technology.
     #[serde(default)]
     pub numerics: Numerics,
+    /// Which estimator runs the scene: `FiniteElement` (default) or `Spectral(points: 4096)`.
+    #[serde(default)]
+    pub estimator: EstimatorSpec,
     /// Directory that relative paths in the scene (material files) are taken from.
     #[serde(skip)]
     pub base_dir: Option<std::path::PathBuf>,
@@ -150,6 +153,20 @@ pub enum ElementSpec {
     MeanDilatation,
     /// Plain displacement Q4 (locks for near-incompressible rubber; for comparison only).
     Displacement,
+}
+
+/// The estimator a scene runs with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub enum EstimatorSpec {
+    /// The finite-element cell (default).
+    #[default]
+    FiniteElement,
+    /// The small-strain spectral (boundary-element) steady-sliding solver on a half-plane.
+    Spectral {
+        /// Grid points over the period.
+        points: usize,
+    },
 }
 
 /// Newton line search (see `fe_core::newton`).

@@ -204,3 +204,70 @@ fn fit_writes_a_usable_material_and_reports_bad_data() {
     let o = hysfric(&["fit", data, "--tref", "-45", "--target", "loss"], dir.path());
     assert!(stderr(&o).contains("use storage, tan-delta or both"));
 }
+
+#[test]
+fn spectral_estimator_runs_scenes_and_master_curves() {
+    let dir = tempfile::tempdir().unwrap();
+    let material = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/one_term_example.ron");
+    std::fs::write(
+        dir.path().join("s.ron"),
+        format!(
+            "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 1.0), material: File(path: \"{material}\"), temperature_c: -40.0, loading: (pressure_mpa: 0.5, speed_mm_s: 10.0), estimator: Spectral(points: 1024))"
+        ),
+    )
+    .unwrap();
+    let o = hysfric(&["run", "s.ron", "--out", "r"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("r/summary.json")).unwrap()).unwrap();
+    for key in [
+        "mu_spectral",
+        "contact_fraction",
+        "penetration_um",
+        "mean_pressure_mpa",
+        "max_pressure_mpa",
+        "wall_s",
+    ] {
+        assert!(s.get(key).is_some(), "{key}");
+    }
+    assert!(s["mu_spectral"].as_f64().unwrap() > 0.0);
+    assert!((s["mean_pressure_mpa"].as_f64().unwrap() - 0.5).abs() < 1e-9);
+    assert!(dir.path().join("r/deformed_profile.csv").exists());
+    // The same scene through --set on an FE scene file.
+    let o = hysfric(
+        &[
+            "run",
+            "s.ron",
+            "--out",
+            "r2",
+            "--set",
+            "estimator=Spectral(points: 512)",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = hysfric(
+        &[
+            "spectral",
+            "s.ron",
+            "--speeds",
+            "1e-2..1e2",
+            "--count",
+            "5",
+            "--temps",
+            "-45,25",
+            "--points",
+            "512",
+            "--out",
+            "m",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("m/mu_curves.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 10);
+    assert!(dir.path().join("m/mu_curves.svg").exists());
+    let o = hysfric(&["spectral", "s.ron", "--speeds", "10"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("LO..HI"));
+}

@@ -61,14 +61,16 @@ pub fn parse_dmta(text: &str, origin: &str) -> Result<DmtaData, MaterialError> {
     let col = |name: &str| names.iter().position(|n| n.eq_ignore_ascii_case(name));
     let (f, e1, e2) = match (col("frequency_Hz"), col("storage_MPa"), col("loss_MPa")) {
         (Some(f), Some(a), Some(b)) => (f, a, b),
-        _ => return Err(err(
-            origin,
-            hline + 1,
-            format!(
+        _ => {
+            return Err(err(
+                origin,
+                hline + 1,
+                format!(
                 "missing columns: need frequency_Hz, storage_MPa, loss_MPa (and temperature_C for isotherms); found {}",
                 names.join(", ")
             ),
-        )),
+            ))
+        }
     };
     let t = col("temperature_C");
     let mut rows: Vec<(Option<f64>, DmtaPoint, usize)> = Vec::new();

@@ -71,6 +71,15 @@ impl LinearViscoelastic {
         })
     }
 
+    /// Complex plane-strain modulus `E/(1 − ν²) = 4G*(3K + G*)/(3K + 4G*)` (MPa) at `f_hz` and
+    /// `t_c`: what a half-plane's surface responds with.
+    pub fn plane_strain_modulus(&self, f_hz: f64, t_c: f64) -> Result<Complex<f64>, MaterialError> {
+        let (gr, gi) = self.shear_modulus(f_hz, t_c)?;
+        let g = Complex::new(gr, gi);
+        let k = Complex::new(self.bulk, 0.0);
+        Ok(4.0 * g * (3.0 * k + g) / (3.0 * k + 4.0 * g))
+    }
+
     /// Instantaneous Young's modulus `E0 = 9KG0/(3K + G0)`, MPa.
     pub fn instantaneous_youngs(&self) -> f64 {
         9.0 * self.bulk * self.shear / (3.0 * self.bulk + self.shear)

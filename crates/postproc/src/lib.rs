@@ -7,5 +7,6 @@
 
 pub mod closed_form;
 pub mod contact_patch;
+pub mod spectral;
 
 pub use contact_patch::{ContactPatch, ContactSummary};

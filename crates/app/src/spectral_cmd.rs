@@ -1,0 +1,230 @@
+//! The spectral estimator from a scene: one steady-sliding solve (`hysfric run` with
+//! `estimator: Spectral(..)`), and friction master curves µ(v, T) (`hysfric spectral`).
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use material::linear_viscoelastic::LinearViscoelastic;
+use postproc::contact_patch::summarize;
+use postproc::spectral::{solve_spectral, SpectralSettings, SpectralSolution};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::AppError;
+use crate::output::write_atomic;
+use crate::scene::Scene;
+use crate::svg::{log_x_plot, Panel, Series};
+
+/// What a spectral run reports (`summary.json`; keys shared with the FE mean the same).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SpectralSummary {
+    /// "spectral".
+    pub estimator: String,
+    /// µ = −F_x/F_y of the steady sliding.
+    pub mu_spectral: f64,
+    /// Contact length / period.
+    pub contact_fraction: f64,
+    /// Penetration depth, µm.
+    pub penetration_um: f64,
+    /// Mean pressure, MPa.
+    pub mean_pressure_mpa: f64,
+    /// Largest pressure, MPa.
+    pub max_pressure_mpa: f64,
+    /// Grid points.
+    pub points: usize,
+    /// Active-set iterations.
+    pub active_set_iterations: usize,
+    /// BiCGSTAB iterations.
+    pub linear_iterations: usize,
+    /// Speed, mm/s.
+    pub speed_mm_s: f64,
+    /// Temperature, °C.
+    pub temperature_c: f64,
+    /// Wall-clock time, s.
+    pub wall_s: f64,
+}
+
+fn material(scene: &Scene) -> Result<LinearViscoelastic, AppError> {
+    Ok(scene.material.linear_viscoelastic(scene.base_dir.as_deref())?)
+}
+
+/// One steady-sliding solve at speed `speed_mm_s` and temperature `t_c`.
+pub fn solve(
+    scene: &Scene,
+    lv: &LinearViscoelastic,
+    points: usize,
+    speed_mm_s: f64,
+    t_c: f64,
+    warm: Option<&[f64]>,
+) -> Result<(SpectralSolution, SpectralSummary), AppError> {
+    let start = Instant::now();
+    let surface = scene.surface.build()?;
+    let err = std::cell::RefCell::new(None);
+    let modulus = |omega: f64| {
+        lv.plane_strain_modulus(omega / std::f64::consts::TAU, t_c)
+            .unwrap_or_else(|e| {
+                *err.borrow_mut() = Some(e);
+                nalgebra::Complex::new(f64::NAN, 0.0)
+            })
+    };
+    let settings = SpectralSettings {
+        points,
+        ..Default::default()
+    };
+    let sol = solve_spectral(
+        surface.as_ref(),
+        &modulus,
+        1e3 * speed_mm_s,
+        scene.loading.pressure_mpa,
+        &settings,
+        warm,
+    );
+    if let Some(e) = err.into_inner() {
+        return Err(AppError::Invalid(format!("material: {e}")));
+    }
+    let sol = sol.map_err(|e| AppError::Invalid(e.to_string()))?;
+    let s = summarize(
+        &sol.contact_nodes(surface.as_ref()),
+        surface.period(),
+        surface.as_ref(),
+        fe_core::contact_geometry::Placement {
+            shift: 0.0,
+            lift: surface.max_height(),
+        },
+    );
+    let summary = SpectralSummary {
+        estimator: "spectral".into(),
+        mu_spectral: sol.mu,
+        contact_fraction: s.contact_fraction,
+        penetration_um: s.penetration_um,
+        mean_pressure_mpa: s.mean_pressure_mpa,
+        max_pressure_mpa: s.max_pressure_mpa,
+        points,
+        active_set_iterations: sol.active_set_iterations,
+        linear_iterations: sol.linear_iterations,
+        speed_mm_s,
+        temperature_c: t_c,
+        wall_s: start.elapsed().as_secs_f64(),
+    };
+    Ok((sol, summary))
+}
+
+/// `hysfric run` of a spectral scene: writes summary.json, contact_pressure.csv and
+/// deformed_profile.csv.
+pub fn run(scene: &Scene, points: usize, dir: &Path) -> Result<SpectralSummary, AppError> {
+    let lv = material(scene)?;
+    let (sol, summary) = solve(scene, &lv, points, scene.loading.speed_mm_s, scene.temperature_c, None)?;
+    std::fs::create_dir_all(dir).map_err(|source| AppError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| AppError::Invalid(e.to_string()))?;
+    write_atomic(&dir.join("summary.json"), &(json + "\n"))?;
+    let mut p = String::from("x_um,pressure_mpa\n");
+    let mut d = String::from("x_um,rubber_surface_um,rigid_profile_um\n");
+    for j in 0..sol.x.len() {
+        let _ = writeln!(p, "{:.6},{:.8e}", sol.x[j], sol.pressure[j]);
+        let _ = writeln!(
+            d,
+            "{:.6},{:.8e},{:.8e}",
+            sol.x[j], sol.surface_height[j], sol.profile[j]
+        );
+    }
+    write_atomic(&dir.join("contact_pressure.csv"), &p)?;
+    write_atomic(&dir.join("deformed_profile.csv"), &d)?;
+    Ok(summary)
+}
+
+/// µ(v, T) on log-spaced speeds (mm/s), in parallel over temperatures; CSV + SVG into `dir`.
+pub fn master_curves(
+    scene: &Scene,
+    points: usize,
+    speeds: &[f64],
+    temps: &[f64],
+    dir: &Path,
+) -> Result<Vec<SpectralSummary>, AppError> {
+    let lv = material(scene)?;
+    let per_temp: Vec<Result<Vec<SpectralSummary>, AppError>> = temps
+        .par_iter()
+        .map(|&t| {
+            let mut warm: Option<Vec<f64>> = None;
+            let mut out = Vec::new();
+            for &v in speeds {
+                let (sol, s) = solve(scene, &lv, points, v, t, warm.as_deref())?;
+                warm = Some(sol.pressure);
+                out.push(s);
+            }
+            Ok(out)
+        })
+        .collect();
+    let mut all = Vec::new();
+    for r in per_temp {
+        all.extend(r?);
+    }
+    std::fs::create_dir_all(dir).map_err(|source| AppError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut csv = String::from("temperature_C,speed_mm_s,mu,contact_fraction,penetration_um,wall_s\n");
+    for s in &all {
+        let _ = writeln!(
+            csv,
+            "{},{:.6e},{:.6e},{:.6e},{:.6e},{:.4e}",
+            s.temperature_c, s.speed_mm_s, s.mu_spectral, s.contact_fraction, s.penetration_um, s.wall_s
+        );
+    }
+    write_atomic(&dir.join("mu_curves.csv"), &csv)?;
+    let series = |f: &dyn Fn(&SpectralSummary) -> f64| -> Vec<Series> {
+        temps
+            .iter()
+            .map(|&t| Series {
+                label: format!("{t} °C"),
+                points: all
+                    .iter()
+                    .filter(|s| s.temperature_c == t)
+                    .map(|s| (s.speed_mm_s, f(s)))
+                    .collect(),
+            })
+            .collect()
+    };
+    let panels = [
+        Panel {
+            y_label: "µ (hysteretic)".into(),
+            log_y: false,
+            series: series(&|s| s.mu_spectral),
+        },
+        Panel {
+            y_label: "contact fraction".into(),
+            log_y: false,
+            series: series(&|s| s.contact_fraction),
+        },
+    ];
+    let svg = log_x_plot(
+        "spectral friction master curves",
+        "speed (mm/s)",
+        &panels,
+        &[(10.0, "10 mm/s".into())],
+    );
+    write_atomic(&dir.join("mu_curves.svg"), &svg)?;
+    Ok(all)
+}
+
+/// Parses `LO..HI` (mm/s) into `count` log-spaced speeds.
+pub fn parse_speeds(range: &str, count: usize) -> Result<Vec<f64>, AppError> {
+    let (lo, hi) = range
+        .split_once("..")
+        .ok_or_else(|| AppError::Invalid(format!("--speeds {range}: expected LO..HI in mm/s, e.g. 1e-4..1e2")))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| AppError::Invalid(format!("--speeds: '{s}' is not a number")))
+    };
+    let (lo, hi) = (parse(lo)?, parse(hi)?);
+    if !(lo > 0.0 && hi > lo) || count < 2 {
+        return Err(AppError::Invalid("--speeds needs 0 < LO < HI and --count ≥ 2".into()));
+    }
+    Ok((0..count)
+        .map(|k| lo * (hi / lo).powf(k as f64 / (count - 1) as f64))
+        .collect())
+}
