@@ -30,7 +30,30 @@ pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
     for n in &result.contact_nodes {
         let _ = writeln!(csv, "{:.6},{:.8e}", n.position[0], n.pressure);
     }
-    write_atomic(&dir.join("contact_pressure.csv"), &csv)
+    write_atomic(&dir.join("contact_pressure.csv"), &csv)?;
+    if !result.history.samples.is_empty() {
+        let mut h =
+            String::from("time_s,slide_um,force_x,force_y,mu,allse,allcd,allfd,contact_fraction,penetration_um\n");
+        for s in &result.history.samples {
+            let mu = if s.force_y != 0.0 { -s.force_x / s.force_y } else { 0.0 };
+            let _ = writeln!(
+                h,
+                "{:.8e},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.6},{:.6}",
+                s.time_s,
+                s.slide_um,
+                s.force_x,
+                s.force_y,
+                mu,
+                s.stored_energy,
+                s.viscous_dissipation,
+                s.friction_work,
+                s.contact_fraction,
+                s.penetration_um
+            );
+        }
+        write_atomic(&dir.join("history.csv"), &h)?;
+    }
+    Ok(())
 }
 
 /// The short human summary printed after a run.
@@ -69,6 +92,34 @@ pub fn human_summary(result: &RunResult) -> String {
         "accuracy  largest node penetration {:.2e} µm",
         s.max_penetration_um
     );
+    if let Some(sl) = &s.sliding {
+        let _ = writeln!(
+            out,
+            "friction  µ_force {:.5}, µ_energy {:.5}, µ0 (semi-analytical) {:.5}; {} after {:.1} periods (per-period µ {:?})",
+            sl.mu_force,
+            sl.mu_energy,
+            sl.mu_semi_analytical,
+            if sl.steady { "steady" } else { "NOT steady (max_periods reached)" },
+            sl.periods,
+            sl.period_mu_force.iter().map(|m| format!("{m:.5}")).collect::<Vec<_>>()
+        );
+        let _ = writeln!(
+            out,
+            "material  at v/λ = {:.4} Hz: E' = {:.4} MPa, tan δ = {:.4}",
+            sl.excitation_hz, sl.storage_at_excitation_mpa, sl.tan_delta_at_excitation
+        );
+        let _ = writeln!(
+            out,
+            "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps of {:.4} µm",
+            sl.external_work,
+            sl.allse,
+            sl.allcd,
+            sl.allfd,
+            100.0 * sl.energy_balance_error,
+            sl.sliding_steps,
+            sl.slide_increment_um
+        );
+    }
     if let Some(w) = &s.westergaard {
         let _ = writeln!(
             out,

@@ -117,6 +117,15 @@ pub struct Loading {
     /// Duration of the indentation, s (default 0.2, as in the study; matters for
     /// viscoelastic rubber).
     pub indentation_time_s: f64,
+    /// Duration of the acceleration to `speed_mm_s`, s (default 0.2, as in the study), but the
+    /// acceleration never slides more than one surface period (a longer ramp only delays the
+    /// steady state, which does not depend on it).
+    pub acceleration_time_s: f64,
+    /// Surface displacement per step, µm (default: the shortest wavelength / 50, from the
+    /// convergence study in the README).
+    pub slide_increment_um: Option<f64>,
+    /// Most periods of constant-speed sliding (default 6).
+    pub max_periods: usize,
 }
 
 impl Default for Loading {
@@ -125,6 +134,9 @@ impl Default for Loading {
             pressure_mpa: 1.0,
             speed_mm_s: 0.0,
             indentation_time_s: 0.2,
+            acceleration_time_s: 0.2,
+            slide_increment_um: None,
+            max_periods: 6,
         }
     }
 }

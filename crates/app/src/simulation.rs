@@ -2,13 +2,16 @@
 
 use std::time::Instant;
 
-use fe_core::indentation::{indent, IndentationSettings};
+use fe_core::indentation::{indent, IndentationReport, IndentationSettings};
 use fe_core::mesh::CellMesh;
 use fe_core::model::{CellModel, ContactNode};
 use fe_core::newton::LineSearch;
+use fe_core::sliding::{SlidingReport, SlidingSettings};
+use fe_core::FrictionEstimator;
 use fe_core::LinearSolver;
 use postproc::closed_form;
 use postproc::contact_patch::summarize;
+use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator, SemiAnalytical};
 use serde::Serialize;
 use surface::SurfaceSpec;
 
@@ -41,6 +44,46 @@ pub struct WestergaardReference {
     pub penetration_um: f64,
     /// (FE − Westergaard)/Westergaard of the contact fraction.
     pub contact_fraction_deviation: f64,
+}
+
+/// What a sliding run adds to `summary.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SlidingSummary {
+    /// µ from the reaction forces, over the last whole period.
+    pub mu_force: f64,
+    /// µ from the dissipated energy, over the last whole period.
+    pub mu_energy: f64,
+    /// The semi-analytical µ0 = π (E'/p̄) tan δ (h/λ)³.
+    pub mu_semi_analytical: f64,
+    /// E' at f = v/λ and the temperature, MPa.
+    pub storage_at_excitation_mpa: f64,
+    /// tan δ at f = v/λ and the temperature.
+    pub tan_delta_at_excitation: f64,
+    /// Excitation frequency v/λ, Hz.
+    pub excitation_hz: f64,
+    /// Steady state reached (else stopped at max_periods).
+    pub steady: bool,
+    /// Constant-speed periods slid.
+    pub periods: f64,
+    /// Per-period µ_force.
+    pub period_mu_force: Vec<f64>,
+    /// Stored energy at the end (ALLSE), µm²·MPa per unit depth.
+    pub allse: f64,
+    /// Viscous dissipation of the whole run (ALLCD).
+    pub allcd: f64,
+    /// Interface friction work (ALLFD).
+    pub allfd: f64,
+    /// External work of the whole run: the indentation's stored and dissipated energy at its
+    /// end, plus the work of the moving surface and the top load while sliding.
+    pub external_work: f64,
+    /// (W_ext − ALLSE − ALLCD − ALLFD)/W_ext.
+    pub energy_balance_error: f64,
+    /// Sliding steps and Newton iterations.
+    pub sliding_steps: usize,
+    /// Newton iterations while sliding.
+    pub sliding_newton_iterations: usize,
+    /// Slide increment, µm.
+    pub slide_increment_um: f64,
 }
 
 /// What a run reports (`summary.json`).
@@ -84,6 +127,9 @@ pub struct RunSummary {
     pub model: ModelDescription,
     /// Small-strain closed form, for a single sine.
     pub westergaard: Option<WestergaardReference>,
+    /// Sliding results (speed > 0).
+    #[serde(flatten)]
+    pub sliding: Option<SlidingSummary>,
 }
 
 /// One line for each adapter of the run.
@@ -99,13 +145,15 @@ pub struct ModelDescription {
     pub solver: String,
 }
 
-/// The result of a run: the summary and the final contact face.
+/// The result of a run: the summary, the final contact face and the sliding record.
 #[derive(Debug, Clone)]
 pub struct RunResult {
     /// The summary.
     pub summary: RunSummary,
     /// The contact face at the end.
     pub contact_nodes: Vec<ContactNode>,
+    /// Per-step record of the sliding (empty for an indentation).
+    pub history: fe_core::SlidingHistory,
 }
 
 /// A scene made ready to run.
@@ -159,15 +207,35 @@ impl Simulation {
             LineSearchSpec::Residual => LineSearch::Residual,
             LineSearchSpec::None => LineSearch::None,
         };
-        let (u, report) = indent(
+        let (mut u, mut report) = indent(
             &mut self.model,
             self.solver.as_mut(),
             self.scene.loading.pressure_mpa,
             &settings,
         )?;
+        let mut sliding = None;
+        let mut history = fe_core::SlidingHistory::default();
+        if self.scene.loading.speed_mm_s > 0.0 {
+            let (u2, sr, ss) = self.slide(u, &report, &settings)?;
+            u = u2;
+            report.steps += sr.steps;
+            report.newton_iterations += sr.newton_iterations;
+            report.cutbacks += sr.cutbacks;
+            report.factorisation_seconds += sr.factorisation_seconds;
+            report.solve_seconds += sr.solve_seconds;
+            history = sr.history;
+            sliding = Some(ss);
+        }
+        report.assembly_seconds = self.model.assembly_seconds;
         let nodes = self.model.contact_nodes(&u);
         let m = &self.model;
-        let contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement);
+        let mut contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement);
+        if sliding.is_some() {
+            // Steady averages over the last period.
+            contact.contact_fraction =
+                period_mean(&history, |s| s.contact_fraction).unwrap_or(contact.contact_fraction);
+            contact.penetration_um = period_mean(&history, |s| s.penetration_um).unwrap_or(contact.penetration_um);
+        }
         let westergaard = match self.scene.surface {
             SurfaceSpec::Sine {
                 wavelength_um,
@@ -219,10 +287,91 @@ impl Simulation {
                 solver: self.solver.name().to_string(),
             },
             westergaard,
+            sliding,
         };
         Ok(RunResult {
             summary,
             contact_nodes: nodes,
+            history,
         })
+    }
+
+    /// Acceleration and steady sliding after the indentation; the estimators.
+    fn slide(
+        &mut self,
+        u: Vec<f64>,
+        ind: &IndentationReport,
+        settings: &IndentationSettings,
+    ) -> Result<(Vec<f64>, SlidingReport, SlidingSummary), AppError> {
+        let l = &self.scene.loading;
+        let v = 1e3 * l.speed_mm_s; // µm/s
+        let period = self.model.surface.period();
+        let ds = l
+            .slide_increment_um
+            .unwrap_or(self.model.surface.shortest_wavelength() / 50.0);
+        let s = SlidingSettings {
+            speed: v,
+            acceleration_time: l.acceleration_time_s.min(2.0 * period / v),
+            slide_increment: ds,
+            max_periods: l.max_periods,
+            min_periods: 2,
+            steady_tolerance: 0.005,
+            relative_tolerance: settings.relative_tolerance,
+            newton: settings.newton,
+        };
+        let observe = |m: &CellModel, u: &[f64]| {
+            let c = summarize(&m.contact_nodes(u), m.mesh.width, m.surface.as_ref(), m.placement);
+            (c.contact_fraction, c.penetration_um)
+        };
+        let (u, sr) = fe_core::sliding::slide(
+            &mut self.model,
+            self.solver.as_mut(),
+            u,
+            l.indentation_time_s,
+            ind.stored_energy,
+            ind.dissipation,
+            &s,
+            &observe,
+        )?;
+        let lv = self
+            .scene
+            .material
+            .linear_viscoelastic(self.scene.base_dir.as_deref())?;
+        let f = v / period;
+        let e = lv.tensile_modulus(f, self.scene.temperature_c)?;
+        let semi = SemiAnalytical {
+            storage_mpa: e.storage,
+            tan_delta: e.tan_delta(),
+            pressure_mpa: l.pressure_mpa,
+            wavelength_um: period,
+        };
+        let est = |x: Option<fe_core::FrictionEstimate>| x.map_or(f64::NAN, |e| e.mu);
+        let last = sr.history.samples.last().copied().unwrap_or_default();
+        // The indentation's work is taken as what it left stored and dissipated: its few load
+        // increments do not resolve the stiffening contact's force–displacement path well
+        // enough for a trapezoidal work sum (that is left to the sliding phase, where the
+        // surface's work is summed over every step).
+        let external = ind.stored_energy + ind.dissipation + sr.external_work;
+        let (allse, allcd, allfd) = (last.stored_energy, last.viscous_dissipation, last.friction_work);
+        let summary = SlidingSummary {
+            mu_force: est(ForceEstimator.estimate(&sr.history)),
+            mu_energy: est(EnergyEstimator.estimate(&sr.history)),
+            mu_semi_analytical: est(semi.estimate(&sr.history)),
+            storage_at_excitation_mpa: e.storage,
+            tan_delta_at_excitation: e.tan_delta(),
+            excitation_hz: f,
+            steady: sr.steady,
+            periods: sr.periods,
+            period_mu_force: sr.period_mu.clone(),
+            allse,
+            allcd,
+            allfd,
+            external_work: external,
+            energy_balance_error: (external - allse - allcd - allfd) / external,
+            sliding_steps: sr.steps,
+            sliding_newton_iterations: sr.newton_iterations,
+            slide_increment_um: ds,
+        };
+        Ok((u, sr, summary))
     }
 }

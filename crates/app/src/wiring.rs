@@ -27,11 +27,21 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
             "loading.speed_mm_s must be zero or positive, got {v}"
         )));
     }
-    if v > 0.0 {
-        return Err(AppError::Invalid(
-            "sliding (loading.speed_mm_s > 0) is not available in this version; set loading.speed_mm_s=0 for indentation"
-                .into(),
-        ));
+    if let Some(ds) = scene.loading.slide_increment_um {
+        if !(ds.is_finite() && ds > 0.0) {
+            return Err(AppError::Invalid(format!(
+                "loading.slide_increment_um must be positive, got {ds}"
+            )));
+        }
+    }
+    let ta = scene.loading.acceleration_time_s;
+    if !(ta.is_finite() && ta >= 0.0) {
+        return Err(AppError::Invalid(format!(
+            "loading.acceleration_time_s must be zero or positive, got {ta}"
+        )));
+    }
+    if v > 0.0 && scene.loading.max_periods == 0 {
+        return Err(AppError::Invalid("loading.max_periods must be at least 1".into()));
     }
     let h = scene.mesh.contact_size_um;
     if !(h.is_finite() && h > 0.0) {

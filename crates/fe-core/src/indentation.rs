@@ -74,6 +74,12 @@ pub struct IndentationReport {
     pub factorisation_seconds: f64,
     /// Seconds in solves.
     pub solve_seconds: f64,
+    /// Work of the top load (trapezoidal over the increments), µm²·MPa.
+    pub external_work: f64,
+    /// Viscous dissipation during the indentation, µm²·MPa.
+    pub dissipation: f64,
+    /// Stored energy at the end (strain + contact springs), µm²·MPa.
+    pub stored_energy: f64,
 }
 
 impl IndentationReport {
@@ -129,6 +135,8 @@ pub fn indent(
             Ok(c) => {
                 report.add(&c);
                 report.steps = 1;
+                report.external_work = 0.5 * total * -u[top];
+                report.dissipation = c.evaluation.dissipation;
                 model.commit_history();
                 return finish(model, solver, &mut matrix, u, report, &ns, assembly_before);
             }
@@ -159,6 +167,8 @@ pub fn indent(
                     delta *= 2.0;
                 } else {
                     report.steps += 1;
+                    report.external_work = 0.5 * reaction * -u[top];
+                    report.dissipation = c.evaluation.dissipation;
                     break;
                 }
             }
@@ -190,6 +200,8 @@ pub fn indent(
             Ok(c) => {
                 report.add(&c);
                 report.steps += 1;
+                report.external_work += 0.5 * (factor + target) * total * -(trial[top] - u[top]);
+                report.dissipation += c.evaluation.dissipation;
                 u = trial;
                 model.commit_history();
                 factor = target;
@@ -243,8 +255,12 @@ fn finish(
                 break;
             }
             let (_, change) = model.augment(&u);
+            let before = u.clone();
             let conv = newton::solve(model, solver, matrix, &mut u, &[], ns)?;
             report.add(&conv);
+            if let Some(top) = model.dofs.top_vertical {
+                report.external_work += model.load * -(u[top] - before[top]);
+            }
             report.augmentations += 1;
             report.max_penetration = max_penetration(model, &u);
             if report.max_penetration <= tol && change <= MULTIPLIER_TOLERANCE {
@@ -256,6 +272,9 @@ fn finish(
     if let Some(top) = model.dofs.top_vertical {
         report.top_displacement = u[top];
     }
+    let mut r = vec![0.0; u.len()];
+    let ev = model.evaluate(&u, &mut r, None)?;
+    report.stored_energy = ev.stored_energy + ev.contact_energy;
     report.assembly_seconds = model.assembly_seconds - assembly_before;
     Ok((u, report))
 }

@@ -27,6 +27,7 @@ pub mod mesh;
 pub mod model;
 pub mod newton;
 pub mod rough_surface;
+pub mod sliding;
 pub mod solvers;
 pub mod sparse;
 

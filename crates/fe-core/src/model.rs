@@ -166,6 +166,8 @@ pub struct Evaluation {
     pub potential: f64,
     /// `Σ |terms of Π|`, the scale of its round-off.
     pub potential_scale: f64,
+    /// Energy stored in the contact penalty springs, µm²·MPa.
+    pub contact_energy: f64,
 }
 
 /// Everything the cell model is built from.
@@ -372,6 +374,7 @@ impl CellModel {
             for (i, state) in self.contact_nodes_with(u, c).into_iter().enumerate() {
                 let phi = self.tributary[i] * c.potential(state.0.gap, self.multipliers[i]);
                 eval.potential += phi;
+                eval.contact_energy += phi;
                 eval.potential_scale += phi;
                 eval.contact_force[0] += state.0.force[0];
                 eval.contact_force[1] += state.0.force[1];

@@ -7,6 +7,7 @@
 
 pub mod closed_form;
 pub mod contact_patch;
+pub mod friction;
 pub mod spectral;
 
 pub use contact_patch::{ContactPatch, ContactSummary};

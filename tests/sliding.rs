@@ -1,0 +1,147 @@
+//! Sliding verification: full-contact viscoelastic sliding against the closed form, the energy
+//! balance, force vs energy friction, elastic sliding without friction, periodicity, and the
+//! spectral estimator against the FE.
+
+use hysfric::simulation::{RunResult, SlidingSummary};
+use hysfric::{Scene, Simulation};
+use material::spec::MaterialSpec;
+use nalgebra::Complex;
+use postproc::closed_form::full_contact_sliding_friction;
+use std::f64::consts::TAU;
+
+const LAMBDA: f64 = 100.0;
+const TAU_S: f64 = 1.5915e-3; // loss peak at 100 Hz: 10 mm/s on λ = 100 µm
+const MATERIAL: &str =
+    "Viscoelastic(base: NeoHooke(c10_mpa: 16.667, bulk_mpa: 33333.0), prony: [(fraction: 0.9, tau_s: 1.5915e-3)])";
+
+fn run(extra: &[String]) -> RunResult {
+    let base = format!(
+        "Scene(surface: Sine(wavelength_um: {LAMBDA}, amplitude_um: 0.05), material: {MATERIAL}, mesh: (contact_size_um: 1.0), \
+         loading: (pressure_mpa: 0.5, speed_mm_s: 10.0, indentation_time_s: 0.01, acceleration_time_s: 0.0))"
+    );
+    let scene = Scene::from_ron_with_overrides(&base, "sliding test", extra).unwrap();
+    Simulation::new(scene).unwrap().run().unwrap()
+}
+
+fn sliding(r: &RunResult) -> &SlidingSummary {
+    r.summary.sliding.as_ref().expect("a sliding run")
+}
+
+/// Plane-strain complex modulus of MATERIAL at angular frequency ω.
+fn plane_strain(omega: f64) -> Complex<f64> {
+    let spec = MaterialSpec::from_ron(MATERIAL, "t").unwrap();
+    spec.linear_viscoelastic(None)
+        .unwrap()
+        .plane_strain_modulus(omega / TAU, 25.0)
+        .unwrap()
+}
+
+#[test]
+fn full_contact_sliding_matches_closed_form_and_balances_energy() {
+    let k = TAU / LAMBDA;
+    let amplitude = 0.05;
+    for speed_mm_s in [3.0, 10.0, 30.0] {
+        let e = plane_strain(k * speed_mm_s * 1e3);
+        // Keep the contact closed: p̄ ≥ (kA/2)|E*|, with margin.
+        let pbar = 3.0 * 0.5 * k * amplitude * e.norm();
+        let r = run(&[
+            format!("loading.speed_mm_s={speed_mm_s}"),
+            format!("loading.pressure_mpa={pbar}"),
+        ]);
+        let s = sliding(&r);
+        let exact = full_contact_sliding_friction(LAMBDA, amplitude, e.im, 0.0, pbar);
+        println!(
+            "v = {speed_mm_s} mm/s (ωτ = {:.2}): µ_force {:.5e}, µ_energy {:.5e}, closed form {:.5e}; balance {:+.3} %; {} steps",
+            k * speed_mm_s * 1e3 * TAU_S,
+            s.mu_force,
+            s.mu_energy,
+            exact,
+            100.0 * s.energy_balance_error,
+            s.sliding_steps
+        );
+        assert!(
+            r.summary.contact_fraction > 0.999,
+            "contact opened: {}",
+            r.summary.contact_fraction
+        );
+        assert!(
+            (s.mu_force / exact - 1.0).abs() < 0.03,
+            "µ_force {} vs {exact}",
+            s.mu_force
+        );
+        assert!((s.mu_energy / s.mu_force - 1.0).abs() < 0.03);
+        assert!(s.energy_balance_error.abs() < 0.01);
+        assert!(s.steady);
+    }
+}
+
+#[test]
+fn elastic_frictionless_sliding_has_no_friction() {
+    let r = run(&[
+        "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)".into(),
+        "surface=Sine(wavelength_um: 100.0, amplitude_um: 2.0)".into(),
+        "loading.pressure_mpa=0.3".into(),
+    ]);
+    let s = sliding(&r);
+    println!(
+        "elastic: µ_force {:.3e}, µ_energy {:.3e}, contact fraction {:.3}",
+        s.mu_force, s.mu_energy, r.summary.contact_fraction
+    );
+    assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
+    assert!(s.mu_force.abs() < 1e-3 && s.mu_energy.abs() < 1e-3);
+    assert!(s.energy_balance_error.abs() < 0.01);
+}
+
+#[test]
+fn quarter_period_phase_shift_changes_nothing() {
+    let common = ["loading.pressure_mpa=0.3".to_string()];
+    let a = run(&[
+        common[0].clone(),
+        "surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)".into(),
+    ]);
+    let b = run(&[
+        common[0].clone(),
+        format!(
+            "surface=Superposed([(wavelength_um: 100.0, amplitude_um: 0.5, phase_rad: {})])",
+            0.5 * std::f64::consts::PI
+        ),
+    ]);
+    let (ma, mb) = (sliding(&a).mu_force, sliding(&b).mu_force);
+    println!("phase 0: µ {ma:.5e}; phase π/2: µ {mb:.5e}");
+    assert!((ma / mb - 1.0).abs() < 0.01);
+}
+
+#[test]
+fn spectral_and_fe_agree_on_small_amplitude_partial_contact() {
+    let amplitude = 0.2; // kA = 0.0126: strains ≈ 1 %
+    for speed_mm_s in [3.0, 10.0, 30.0] {
+        let extra = [
+            format!("surface=Sine(wavelength_um: 100.0, amplitude_um: {amplitude})"),
+            format!("loading.speed_mm_s={speed_mm_s}"),
+            "loading.pressure_mpa=0.15".into(),
+            "mesh.contact_size_um=0.5".into(),
+        ];
+        let fe = run(&extra);
+        let mut with_spectral = extra.to_vec();
+        with_spectral.push("estimator=Spectral(points: 4096)".into());
+        let base = format!(
+            "Scene(surface: Sine(wavelength_um: {LAMBDA}, amplitude_um: 0.05), material: {MATERIAL}, \
+             loading: (pressure_mpa: 0.5, speed_mm_s: 10.0))"
+        );
+        let scene = Scene::from_ron_with_overrides(&base, "spectral", &with_spectral).unwrap();
+        let lv = scene.material.linear_viscoelastic(None).unwrap();
+        let (_, sp) = hysfric::spectral_cmd::solve(&scene, &lv, 4096, speed_mm_s, 25.0, None).unwrap();
+        let s = sliding(&fe);
+        println!(
+            "v = {speed_mm_s} mm/s: FE µ {:.5e} (contact {:.3}), spectral µ {:.5e} (contact {:.3})",
+            s.mu_force, fe.summary.contact_fraction, sp.mu_spectral, sp.contact_fraction
+        );
+        assert!(fe.summary.contact_fraction < 0.95, "partial contact expected");
+        assert!(
+            (s.mu_force / sp.mu_spectral - 1.0).abs() < 0.05,
+            "FE {} vs spectral {}",
+            s.mu_force,
+            sp.mu_spectral
+        );
+    }
+}
