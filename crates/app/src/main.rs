@@ -188,6 +188,24 @@ fn run(cli: Cli) -> Result<(), AppError> {
         }
         Command::Check { scene, overrides } => {
             let s = load(&scene, &overrides)?;
+            if let hysfric::scene::EstimatorSpec::Spectral { points } = s.estimator {
+                let surface = s.surface.build_in(s.base_dir.as_deref())?;
+                let lv = s.material.linear_viscoelastic(s.base_dir.as_deref())?;
+                println!("scene is valid (spectral estimator)");
+                println!("surface   {}", surface.describe());
+                println!(
+                    "material  G0 = {:.4} MPa, K = {} MPa, {} Prony terms",
+                    lv.shear,
+                    lv.bulk,
+                    lv.prony.len()
+                );
+                println!("grid      {points} points over {} µm", surface.period());
+                println!(
+                    "loading   p = {} MPa, v = {} mm/s, T = {} °C",
+                    s.loading.pressure_mpa, s.loading.speed_mm_s, s.temperature_c
+                );
+                return Ok(());
+            }
             let sim = Simulation::new(s.clone())?;
             let m = sim.model();
             println!("scene is valid");

@@ -169,7 +169,7 @@ impl Simulation {
     /// Validates the scene, builds the mesh and the model.
     pub fn new(scene: Scene) -> Result<Self, AppError> {
         let start = Instant::now();
-        let surface = scene.surface.build()?;
+        let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
         wiring::validate(&scene, surface.as_ref())?;
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period()))?;
         let model = CellModel::new(wiring::cell_parts(&scene, mesh)?)?;
@@ -327,9 +327,11 @@ impl Simulation {
             &mut self.model,
             self.solver.as_mut(),
             u,
-            l.indentation_time_s,
-            ind.stored_energy,
-            ind.dissipation,
+            fe_core::sliding::SlidingStart {
+                time_s: l.indentation_time_s,
+                stored_energy: ind.stored_energy,
+                dissipation: ind.dissipation,
+            },
             &s,
             &observe,
         )?;

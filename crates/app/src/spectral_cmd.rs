@@ -59,7 +59,7 @@ pub fn solve(
     warm: Option<&[f64]>,
 ) -> Result<(SpectralSolution, SpectralSummary), AppError> {
     let start = Instant::now();
-    let surface = scene.surface.build()?;
+    let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
     let err = std::cell::RefCell::new(None);
     let modulus = |omega: f64| {
         lv.plane_strain_modulus(omega / std::f64::consts::TAU, t_c)

@@ -109,11 +109,33 @@ pub fn solver(scene: &Scene) -> Box<dyn LinearSolver> {
     }
 }
 
+/// The modulus the contact penalty is scaled with, MPa: the magnitude of the plane-strain
+/// modulus at the frequency the scene loads the rubber at (v over the shortest wavelength when
+/// sliding, else one over the indentation time). For a viscoelastic rubber this is far below
+/// the glassy modulus; scaling the penalty with the glassy one would make it 10²–10⁴ times too
+/// stiff for the rubbery response and spoil Newton's convergence.
+pub fn penalty_modulus(scene: &Scene, law: &dyn Constitutive, surface: &dyn RoughSurface) -> Result<f64, AppError> {
+    let lv = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
+    if lv.prony.is_empty() {
+        return Ok(law.plane_strain_modulus());
+    }
+    let v = 1e3 * scene.loading.speed_mm_s;
+    let f = if v > 0.0 {
+        v / surface.shortest_wavelength()
+    } else {
+        1.0 / scene.loading.indentation_time_s
+    };
+    Ok(lv.plane_strain_modulus(f, scene.temperature_c)?.norm())
+}
+
 /// Everything the cell model needs, from a scene and its (already built) mesh.
 pub fn cell_parts(scene: &Scene, mesh: CellMesh) -> Result<CellParts, AppError> {
-    let surface = scene.surface.build()?;
+    let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
     let law = material(scene)?;
-    let contact = scene.contact.build(law.plane_strain_modulus(), mesh.contact_size)?;
+    let contact = scene.contact.build(
+        penalty_modulus(scene, law.as_ref(), surface.as_ref())?,
+        mesh.contact_size,
+    )?;
     let volumetric = match scene.numerics.element {
         ElementSpec::MeanDilatation => Volumetric::MeanDilatation,
         ElementSpec::Displacement => Volumetric::Full,

@@ -271,3 +271,35 @@ fn spectral_estimator_runs_scenes_and_master_curves() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("LO..HI"));
 }
+
+#[test]
+fn measured_profiles_run_through_their_dominant_harmonics() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("# a two-mode profile\nx_um,height_um\n");
+    for j in 0..512 {
+        let x = 100.0 * j as f64 / 512.0;
+        let h = 4.0 * (std::f64::consts::TAU * x / 100.0).cos() + (std::f64::consts::TAU * 9.0 * x / 100.0).cos();
+        csv.push_str(&format!("{x},{h}\n"));
+    }
+    std::fs::write(dir.path().join("profile.csv"), csv).unwrap();
+    let material = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/one_term_example.ron");
+    std::fs::write(
+        dir.path().join("m.ron"),
+        format!(
+            "Scene(surface: Measured(path: \"profile.csv\", harmonics: 4), material: File(path: \"{material}\"), temperature_c: -40.0, loading: (pressure_mpa: 0.5, speed_mm_s: 10.0), estimator: Spectral(points: 2048))"
+        ),
+    )
+    .unwrap();
+    let o = hysfric(&["check", "m.ron"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("superposed"));
+    let o = hysfric(&["run", "m.ron", "--out", "r"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(dir.path().join("bad.csv"), "x_um,height_um\n0,1\n1,x\n").unwrap();
+    let o = hysfric(
+        &["check", "m.ron", "--set", "surface=Measured(path: \"bad.csv\")"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("bad.csv:3"), "{}", stderr(&o));
+}

@@ -79,17 +79,30 @@ fn mean_mu(samples: &[SlidingSample]) -> f64 {
     }
 }
 
+/// Measures `(contact fraction, penetration depth)` of the cell at `u`.
+pub type ContactObserver<'a> = &'a dyn Fn(&CellModel, &[f64]) -> (f64, f64);
+
+/// The state sliding starts from (the end of the indentation).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SlidingStart {
+    /// Time, s.
+    pub time_s: f64,
+    /// Stored energy, µm²·MPa.
+    pub stored_energy: f64,
+    /// Viscous dissipation so far, µm²·MPa.
+    pub dissipation: f64,
+}
+
 /// Slides the indented cell (free unknowns `u`) at the top load already set in `model`.
 pub fn slide(
     model: &mut CellModel,
     solver: &mut dyn LinearSolver,
     mut u: Vec<f64>,
-    start_time: f64,
-    initial_stored: f64,
-    initial_dissipation: f64,
+    start: SlidingStart,
     s: &SlidingSettings,
-    observe: &dyn Fn(&CellModel, &[f64]) -> (f64, f64),
+    observe: ContactObserver,
 ) -> Result<(Vec<f64>, SlidingReport), FeError> {
+    let (start_time, initial_stored, initial_dissipation) = (start.time_s, start.stored_energy, start.dissipation);
     if !(s.speed.is_finite() && s.speed > 0.0 && s.slide_increment > 0.0) {
         return Err(FeError::Invalid(
             "sliding needs a positive speed and slide increment".into(),
@@ -133,6 +146,7 @@ pub fn slide(
     let mut slid = 0.0;
     let mut time = start_time;
     let mut steady_slid = 0.0;
+    let mut previous: Option<(Vec<f64>, f64)> = None;
     let mut next_period_end = if acc_distance > 0.0 { f64::INFINITY } else { period };
     loop {
         let accelerating = slid < acc_distance - 1e-12;
@@ -152,6 +166,11 @@ pub fn slide(
             model.placement.shift = -(slid + ds);
             model.dt = dt;
             let mut trial = u.clone();
+            // Predictor: extrapolate the last step (steady sliding translates the field).
+            if let Some((prev, ds_prev)) = &previous {
+                let r = ds / ds_prev;
+                trial.iter_mut().zip(prev).for_each(|(t, p)| *t += r * (*t - p));
+            }
             match newton::solve(model, solver, &mut matrix, &mut trial, &[], &ns) {
                 Ok(c) => {
                     report.newton_iterations += c.iterations;
@@ -160,7 +179,7 @@ pub fn slide(
                     let ev = c.evaluation;
                     let work = 0.5 * (sample.force_x + ev.contact_force[0]) * (-ds) + total * -(trial[top] - u[top]);
                     report.external_work += work;
-                    u = trial;
+                    previous = Some((std::mem::replace(&mut u, trial), ds));
                     model.commit_history();
                     slid += ds;
                     time += dt;

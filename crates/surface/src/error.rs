@@ -15,6 +15,9 @@ pub enum SurfaceError {
     /// No harmonics.
     #[error("a superposed surface needs at least one harmonic")]
     Empty,
+    /// A measured profile that cannot be read or used.
+    #[error("measured profile: {0}")]
+    Profile(String),
     /// Wavelengths with no common period.
     #[error(
         "wavelengths are not commensurate: {0}. A periodic cell needs a period that is a whole multiple of every \

@@ -6,6 +6,7 @@
 
 pub mod error;
 pub mod harmonic;
+pub mod measured;
 pub mod sine;
 pub mod superposed;
 

@@ -23,12 +23,38 @@ pub enum SurfaceSpec {
     },
     /// `s(x) = Σ A_i cos(2πx/λ_i + φ_i)` with commensurate wavelengths.
     Superposed(Vec<Harmonic>),
+    /// A measured periodic profile (CSV `x_um,height_um`, uniform spacing, one period),
+    /// represented by its `harmonics` dominant Fourier components.
+    Measured {
+        /// Profile file, relative to the scene file.
+        path: std::path::PathBuf,
+        /// Dominant harmonics kept (default 32).
+        #[serde(default = "default_harmonics")]
+        harmonics: usize,
+    },
+}
+
+fn default_harmonics() -> usize {
+    32
 }
 
 impl SurfaceSpec {
-    /// Builds the surface, checking its parameters.
+    /// Builds the surface, checking its parameters (relative profile paths from the working
+    /// directory).
     pub fn build(&self) -> Result<Box<dyn RoughSurface>, SurfaceError> {
+        self.build_in(None)
+    }
+
+    /// Builds the surface; relative profile paths are taken from `base_dir`.
+    pub fn build_in(&self, base_dir: Option<&std::path::Path>) -> Result<Box<dyn RoughSurface>, SurfaceError> {
         Ok(match self {
+            SurfaceSpec::Measured { path, harmonics } => {
+                let full = match base_dir {
+                    Some(d) if path.is_relative() => d.join(path),
+                    _ => path.clone(),
+                };
+                Box::new(crate::measured::measured_surface(&full, *harmonics)?)
+            }
             SurfaceSpec::Sine {
                 wavelength_um,
                 amplitude_um,
