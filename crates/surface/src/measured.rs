@@ -49,7 +49,8 @@ pub fn dominant_harmonics(points: &[(f64, f64)], count: usize) -> Result<(Vec<Ha
         )));
     }
     let dx = points[1].0 - points[0].0;
-    if !(dx > 0.0)
+    if dx <= 0.0
+        || dx.is_nan()
         || points
             .windows(2)
             .any(|w| ((w[1].0 - w[0].0) - dx).abs() > 1e-6 * dx.abs())
