@@ -236,16 +236,16 @@ impl Simulation {
                 period_mean(&history, |s| s.contact_fraction).unwrap_or(contact.contact_fraction);
             contact.penetration_um = period_mean(&history, |s| s.penetration_um).unwrap_or(contact.penetration_um);
         }
+        // The closed form with the rubber's modulus at the loading frequency (for a viscoelastic
+        // rubber the glassy modulus would be meaningless here).
+        let reference_modulus = wiring::penalty_modulus(&self.scene, m.law.as_ref(), m.surface.as_ref())?;
         let westergaard = match self.scene.surface {
             SurfaceSpec::Sine {
                 wavelength_um,
                 amplitude_um,
             } if amplitude_um > 0.0 => {
-                let pstar = closed_form::westergaard_full_contact_pressure(
-                    m.law.plane_strain_modulus(),
-                    amplitude_um,
-                    wavelength_um,
-                );
+                let pstar =
+                    closed_form::westergaard_full_contact_pressure(reference_modulus, amplitude_um, wavelength_um);
                 let a = closed_form::westergaard_half_width(self.scene.loading.pressure_mpa, pstar, wavelength_um);
                 let fraction = 2.0 * a / wavelength_um;
                 Some(WestergaardReference {
