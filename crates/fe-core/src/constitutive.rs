@@ -86,6 +86,10 @@ pub trait Constitutive: Send + Sync {
         history_old: &[f64],
         history_new: &mut [f64],
     ) -> Result<IsochoricResponse, ConstitutiveError>;
+    /// Called by the assembly before every evaluation with the step's time step (s), so that a
+    /// rate-dependent law can compute its per-step factors once instead of at every
+    /// integration point. The law must still accept any `dt` in [`Constitutive::isochoric`].
+    fn prepare_time_step(&mut self, _dt: f64) {}
     /// Volumetric energy `U(J)` (J = area ratio in plane strain) and derivatives.
     fn volumetric(&self, j: f64) -> VolumetricResponse;
     /// Instantaneous (glassy) small-strain shear modulus G0, MPa.

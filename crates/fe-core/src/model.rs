@@ -333,6 +333,7 @@ impl CellModel {
             k.clear();
         }
         let want_tangent = tangent.is_some();
+        self.law.prepare_time_step(self.dt);
         let slot = self.history_len.max(1);
         let hl = self.history_len;
         let (law, vol, dt) = (self.law.as_ref(), self.volumetric, self.dt);

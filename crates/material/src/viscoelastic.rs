@@ -37,6 +37,47 @@ pub struct Viscoelastic {
     /// `a_T τ_i`, s.
     times: Vec<f64>,
     log10_shift: f64,
+    /// Per-branch factors for the prepared time step.
+    prepared: Option<PreparedStep>,
+}
+
+/// The per-branch factors of one time step: `e^{−ξ}`, `(1 − e^{−ξ})/ξ` and the three
+/// dissipation integrals of [`Viscoelastic::isochoric`].
+#[derive(Debug, Clone, PartialEq)]
+struct PreparedStep {
+    dt: f64,
+    factors: Vec<BranchFactors>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BranchFactors {
+    xi: f64,
+    decay: f64,
+    gamma: f64,
+    i2: f64,
+    i4_over_xi: f64,
+    i3_over_xi2: f64,
+}
+
+fn branch_factors(dt: f64, tau: f64) -> BranchFactors {
+    let xi = dt.max(0.0) / tau;
+    let (i2, i4_over_xi, i3_over_xi2) = if xi > 0.0 {
+        (
+            0.5 * tau * -(-2.0 * xi).exp_m1(),
+            0.5 * tau * (-xi).exp_m1().powi(2) / xi,
+            tau * ramp_integral(xi),
+        )
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    BranchFactors {
+        xi,
+        decay: (-xi).exp(),
+        gamma: gamma(xi),
+        i2,
+        i4_over_xi,
+        i3_over_xi2,
+    }
 }
 
 fn dev_norm2(s: &[f64]) -> f64 {
@@ -62,14 +103,16 @@ fn gamma(xi: f64) -> f64 {
 fn ramp_integral(xi: f64) -> f64 {
     if xi < 0.5 {
         // Σ_{k≥3} (−1)^{k+1} (2^{k−1} − 2) ξ^{k−2}/k!
-        let mut sum = 0.0;
+        // Horner evaluation of the series, coefficients c_k = (−1)^{k+1}(2^{k−1} − 2)/k!.
+        const N: usize = 17;
+        let mut coef = [0.0; N];
         let mut fact = 2.0;
-        for k in 3..20 {
+        for (i, c) in coef.iter_mut().enumerate() {
+            let k = (i + 3) as i32;
             fact *= k as f64;
-            let c = (2f64.powi(k - 1) - 2.0) * if k % 2 == 1 { 1.0 } else { -1.0 };
-            sum += c * xi.powi(k - 2) / fact;
+            *c = (2f64.powi(k - 1) - 2.0) * if k % 2 == 1 { 1.0 } else { -1.0 } / fact;
         }
-        sum
+        xi * coef.iter().rev().fold(0.0, |acc, c| acc * xi + c)
     } else {
         (xi + 2.0 * (-xi).exp_m1() - 0.5 * (-2.0 * xi).exp_m1()) / (xi * xi)
     }
@@ -99,6 +142,7 @@ impl Viscoelastic {
             temperature_c,
             times,
             log10_shift,
+            prepared: None,
         })
     }
 
@@ -177,11 +221,12 @@ impl Constitutive for Viscoelastic {
         let mut g_alg = e_inf;
         let mut stored = e_inf * base.stored_energy;
         let mut dissipation = 0.0;
+        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
             let e = term.fraction;
             let q_old = &history_old[NS * (i + 1)..NS * (i + 2)];
-            let xi = dt.max(0.0) / tau;
-            let (decay, gam) = ((-xi).exp(), gamma(xi));
+            let bf = prepared.map_or_else(|| branch_factors(dt, tau), |p| p.factors[i]);
+            let (xi, decay, gam) = (bf.xi, bf.decay, bf.gamma);
             let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * ds[k]);
             history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
             for k in 0..NS {
@@ -193,12 +238,9 @@ impl Constitutive for Viscoelastic {
                 stored += dev_norm2(&q_new) / (4.0 * gi);
                 if xi > 0.0 {
                     // q(s) = Q_old e^{−s/τ} + b (1 − e^{−s/τ}), b = e ΔS/ξ.
-                    let i2 = 0.5 * tau * -(-2.0 * xi).exp_m1();
-                    let i4_over_xi = 0.5 * tau * (-xi).exp_m1().powi(2) / xi;
-                    let i3_over_xi2 = tau * ramp_integral(xi);
-                    let integral = dev_norm2(q_old) * i2
-                        + 2.0 * e * dev_dot(q_old, &ds) * i4_over_xi
-                        + e * e * dev_norm2(&ds) * i3_over_xi2;
+                    let integral = dev_norm2(q_old) * bf.i2
+                        + 2.0 * e * dev_dot(q_old, &ds) * bf.i4_over_xi
+                        + e * e * dev_norm2(&ds) * bf.i3_over_xi2;
                     dissipation += integral / (2.0 * gi * tau);
                 }
             }
@@ -225,6 +267,13 @@ impl Constitutive for Viscoelastic {
             stored_energy: stored,
             dissipation,
         })
+    }
+
+    fn prepare_time_step(&mut self, dt: f64) {
+        if self.prepared.as_ref().is_none_or(|p| p.dt != dt) {
+            let factors = self.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
+            self.prepared = Some(PreparedStep { dt, factors });
+        }
     }
 
     fn volumetric(&self, j: f64) -> VolumetricResponse {
