@@ -14,6 +14,7 @@ pub mod scene;
 pub mod simulation;
 pub mod spectral_cmd;
 pub mod svg;
+pub mod sweep;
 pub mod wiring;
 
 pub use error::AppError;

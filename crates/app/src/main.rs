@@ -136,6 +136,21 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run many scenes in parallel, resumably, and tabulate µ_force, µ_energy, µ0 and h.
+    ///
+    /// Each scene writes OUT/<scene>/; scenes whose summary.json exists are skipped. Writes
+    /// OUT/table.md and OUT/table.csv.
+    Sweep {
+        /// Scene files and/or directories of scene files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Parallel jobs [default: number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output directory.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
     /// Time a scene: run it several times and print the median time and its split.
     Bench {
         /// Scene file (RON). Omit it to time the built-in default scene.
@@ -346,6 +361,13 @@ written   {} (+ .fit.md, .fit.svg)",
                 t.elapsed().as_secs_f64(),
                 dir.display()
             );
+        }
+        Command::Sweep { inputs, jobs, out } => {
+            let files = hysfric::sweep::collect_scenes(&inputs)?;
+            let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let table = hysfric::sweep::sweep(&files, &out, jobs)?;
+            print!("{table}");
+            println!("written   {}/table.md, {}/table.csv", out.display(), out.display());
         }
         Command::Bench {
             scene,

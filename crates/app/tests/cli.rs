@@ -303,3 +303,38 @@ fn measured_profiles_run_through_their_dominant_harmonics() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("bad.csv:3"), "{}", stderr(&o));
 }
+
+#[test]
+fn sweep_runs_scenes_resumably_and_tabulates() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("scenes")).unwrap();
+    let material = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/one_term_example.ron");
+    for (name, speed) in [("a", 3.0), ("b", 30.0)] {
+        std::fs::write(
+            dir.path().join("scenes").join(format!("{name}.ron")),
+            format!(
+                "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 1.0), material: File(path: \"{material}\"), temperature_c: -40.0, loading: (pressure_mpa: 0.5, speed_mm_s: {speed}), estimator: Spectral(points: 512))"
+            ),
+        )
+        .unwrap();
+    }
+    std::fs::write(dir.path().join("scenes/bad.ron"), "Scene(").unwrap();
+    let o = hysfric(&["sweep", "scenes", "--jobs", "2", "--out", "sw"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = std::fs::read_to_string(dir.path().join("sw/table.md")).unwrap();
+    assert!(
+        table.contains("| a |") && table.contains("| b |") && table.contains("failed"),
+        "{table}"
+    );
+    assert!(
+        std::fs::read_to_string(dir.path().join("sw/table.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            == 4
+    );
+    // A second sweep skips what is done.
+    let o = hysfric(&["sweep", "scenes", "--out", "sw"], dir.path());
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("already done"), "{table}");
+}

@@ -1,0 +1,135 @@
+//! `hysfric sweep`: many scenes in parallel (rayon), with a progress bar and ETA (indicatif),
+//! resumable (a scene whose `summary.json` exists in the output directory is skipped; results
+//! are written atomically, so an interrupted run leaves no half result), and the study-style
+//! table (Markdown and CSV) of µ_force, µ_energy, µ0, h and the material's E', tan δ at v/λ.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::error::AppError;
+use crate::output::{write_atomic, write_run};
+use crate::scene::{EstimatorSpec, Scene};
+use crate::simulation::Simulation;
+
+/// The scene files named by `inputs` (directories give their `*.ron`, sorted).
+pub fn collect_scenes(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, AppError> {
+    let mut files = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let mut in_dir: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|source| AppError::Io {
+                    path: p.clone(),
+                    source,
+                })?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|e| e == "ron"))
+                .collect();
+            in_dir.sort();
+            files.extend(in_dir);
+        } else if p.exists() {
+            files.push(p.clone());
+        } else {
+            return Err(AppError::Invalid(format!(
+                "{}: no such scene file or directory",
+                p.display()
+            )));
+        }
+    }
+    if files.is_empty() {
+        return Err(AppError::Invalid("no scene files (*.ron) found".into()));
+    }
+    Ok(files)
+}
+
+fn run_one(scene_file: &Path, dir: &Path) -> Result<(), AppError> {
+    let scene = Scene::load(scene_file, &[])?;
+    if let EstimatorSpec::Spectral { points } = scene.estimator {
+        crate::spectral_cmd::run(&scene, points, dir)?;
+        return Ok(());
+    }
+    let result = Simulation::new(scene)?.run()?;
+    write_run(dir, &result)
+}
+
+/// Runs the scenes with `jobs` parallel jobs into `out/<scene stem>/`; returns the table rows.
+pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize) -> Result<String, AppError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| AppError::Invalid(e.to_string()))?;
+    let bar = ProgressBar::new(files.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} scenes, ETA {eta} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let outcomes: Vec<(PathBuf, Result<bool, String>)> = pool.install(|| {
+        files
+            .par_iter()
+            .map(|f| {
+                let stem = f
+                    .file_stem()
+                    .map_or("scene".into(), |s| s.to_string_lossy().to_string());
+                let dir = out.join(&stem);
+                let r = if dir.join("summary.json").exists() {
+                    Ok(false)
+                } else {
+                    bar.set_message(format!("running {stem}"));
+                    run_one(f, &dir).map(|_| true).map_err(|e| e.to_string())
+                };
+                bar.inc(1);
+                (f.clone(), r)
+            })
+            .collect()
+    });
+    bar.finish_with_message("done");
+    table(&outcomes, out)
+}
+
+fn field(v: &serde_json::Value, k: &str) -> String {
+    v.get(k)
+        .and_then(|x| x.as_f64())
+        .map_or("–".into(), |x| format!("{x:.4}"))
+}
+
+/// The study-style table from the summaries (Markdown; CSV written beside).
+fn table(outcomes: &[(PathBuf, Result<bool, String>)], out: &Path) -> Result<String, AppError> {
+    let mut md = String::from("| scene | µ_force | µ_energy | µ0 | h (µm) | contact fraction | E' at v/λ (MPa) | tan δ at v/λ | steady | status |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    let mut csv = String::from("scene,mu_force,mu_energy,mu_semi_analytical,penetration_um,contact_fraction,storage_at_excitation_mpa,tan_delta_at_excitation,steady,status\n");
+    for (f, r) in outcomes {
+        let stem = f
+            .file_stem()
+            .map_or("scene".into(), |s| s.to_string_lossy().to_string());
+        let summary = std::fs::read_to_string(out.join(&stem).join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        let status = match r {
+            Ok(true) => "ran".to_string(),
+            Ok(false) => "already done".to_string(),
+            Err(e) => format!("failed: {}", e.replace('|', "/").replace(',', ";")),
+        };
+        let v = summary.unwrap_or(serde_json::Value::Null);
+        let mu = if v.get("mu_force").is_some() {
+            field(&v, "mu_force")
+        } else {
+            field(&v, "mu_spectral")
+        };
+        let cells = [
+            mu,
+            field(&v, "mu_energy"),
+            field(&v, "mu_semi_analytical"),
+            field(&v, "penetration_um"),
+            field(&v, "contact_fraction"),
+            field(&v, "storage_at_excitation_mpa"),
+            field(&v, "tan_delta_at_excitation"),
+            v.get("steady").map_or("–".into(), |s| s.to_string()),
+        ];
+        let _ = writeln!(md, "| {stem} | {} | {status} |", cells.join(" | "));
+        let _ = writeln!(csv, "{stem},{},{status}", cells.join(","));
+    }
+    write_atomic(&out.join("table.md"), &md)?;
+    write_atomic(&out.join("table.csv"), &csv)?;
+    Ok(md)
+}
