@@ -145,3 +145,26 @@ fn spectral_and_fe_agree_on_small_amplitude_partial_contact() {
         );
     }
 }
+
+#[test]
+fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
+    let r = run(&[
+        "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)".into(),
+        "surface=Sine(wavelength_um: 100.0, amplitude_um: 0.0)".into(),
+        "mesh.contact_size_um=2.0".into(),
+        "contact=Penalty(interface_friction: 0.3)".into(),
+        "loading.max_periods=3".into(),
+    ]);
+    let s = sliding(&r);
+    println!(
+        "flat, µ_interface 0.3: µ_force {:.5}, µ_energy {:.5}, ALLFD {:.4e}, balance {:+.4} %, solver {}",
+        s.mu_force,
+        s.mu_energy,
+        s.allfd,
+        100.0 * s.energy_balance_error,
+        r.summary.model.solver
+    );
+    assert_eq!(r.summary.model.solver, "faer-lu");
+    assert!((s.mu_force / 0.3 - 1.0).abs() < 0.01 && (s.mu_energy / 0.3 - 1.0).abs() < 0.01);
+    assert!(s.allfd > 0.0 && s.energy_balance_error.abs() < 0.01);
+}

@@ -4,7 +4,7 @@ use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
 use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::CellParts;
-use fe_core::solvers::{FaerLdlt, SprsPcg};
+use fe_core::solvers::{FaerLdlt, FaerLu, SprsPcg};
 use fe_core::{Constitutive, LinearSolver, RoughSurface};
 
 use crate::error::AppError;
@@ -98,9 +98,10 @@ pub fn material(scene: &Scene) -> Result<Box<dyn Constitutive>, AppError> {
     Ok(scene.material.build(scene.temperature_c, scene.base_dir.as_deref())?)
 }
 
-/// The linear solver of a scene.
+/// The linear solver of a scene (a Coulomb interface makes the tangent non-symmetric: LU).
 pub fn solver(scene: &Scene) -> Box<dyn LinearSolver> {
     match scene.numerics.solver {
+        SolverSpec::FaerLdlt if scene.contact.interface_friction() > 0.0 => Box::new(FaerLu::default()),
         SolverSpec::FaerLdlt => Box::new(FaerLdlt::default()),
         SolverSpec::SprsPcg {
             tolerance,

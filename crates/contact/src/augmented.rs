@@ -11,6 +11,7 @@ pub struct AugmentedLagrange {
     stiffness: f64,
     tolerance: f64,
     max_augmentations: usize,
+    friction: f64,
 }
 
 impl AugmentedLagrange {
@@ -26,11 +27,31 @@ impl AugmentedLagrange {
             stiffness,
             tolerance,
             max_augmentations,
+            friction: 0.0,
         })
     }
 }
 
+impl AugmentedLagrange {
+    /// With a Coulomb interface friction coefficient µ ≥ 0 (penalty stick, slip at |t| = µ p).
+    pub fn with_friction(mut self, mu: f64) -> Result<Self, ContactError> {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(ContactError::Friction(mu));
+        }
+        self.friction = mu;
+        Ok(self)
+    }
+}
+
 impl ContactLaw for AugmentedLagrange {
+    fn friction_coefficient(&self) -> f64 {
+        self.friction
+    }
+
+    fn tangential_stiffness(&self) -> f64 {
+        self.stiffness
+    }
+
     fn name(&self) -> String {
         format!(
             "augmented Lagrange ε = {:.4e} MPa/µm, gap tolerance {:.3e} µm, ≤ {} augmentations",

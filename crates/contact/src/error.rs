@@ -6,6 +6,9 @@ pub enum ContactError {
     /// The penalty stiffness must be positive.
     #[error("contact stiffness must be positive (MPa/µm), got {0}")]
     Stiffness(f64),
+    /// The interface friction coefficient must be zero or positive.
+    #[error("interface_friction must be zero or positive, got {0}")]
+    Friction(f64),
     /// The gap tolerance must be positive.
     #[error("gap tolerance must be positive (µm), got {0}")]
     Tolerance(f64),

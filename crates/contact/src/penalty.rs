@@ -8,20 +8,44 @@ use crate::error::ContactError;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Penalty {
     stiffness: f64,
+    friction: f64,
 }
 
 impl Penalty {
     /// Checks ε > 0.
     pub fn new(stiffness: f64) -> Result<Self, ContactError> {
         if stiffness.is_finite() && stiffness > 0.0 {
-            Ok(Self { stiffness })
+            Ok(Self {
+                stiffness,
+                friction: 0.0,
+            })
         } else {
             Err(ContactError::Stiffness(stiffness))
         }
     }
 }
 
+impl Penalty {
+    /// With a Coulomb interface friction coefficient µ ≥ 0 (stick by a tangential penalty of the
+    /// same stiffness, slip at |t| = µ p).
+    pub fn with_friction(mut self, mu: f64) -> Result<Self, ContactError> {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(ContactError::Friction(mu));
+        }
+        self.friction = mu;
+        Ok(self)
+    }
+}
+
 impl ContactLaw for Penalty {
+    fn friction_coefficient(&self) -> f64 {
+        self.friction
+    }
+
+    fn tangential_stiffness(&self) -> f64 {
+        self.stiffness
+    }
+
     fn name(&self) -> String {
         format!("penalty ε = {:.4e} MPa/µm", self.stiffness)
     }

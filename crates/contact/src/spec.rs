@@ -30,6 +30,9 @@ pub enum ContactSpec {
         /// ε in MPa/µm; overrides `factor`.
         #[serde(default)]
         stiffness_mpa_per_um: Option<f64>,
+        /// Coulomb interface friction coefficient (the study used 0.025 and 0; default 0).
+        #[serde(default)]
+        interface_friction: f64,
     },
     /// Augmented Lagrange (Uzawa) until `max(−g) ≤ gap_tolerance · h`.
     AugmentedLagrange {
@@ -45,6 +48,9 @@ pub enum ContactSpec {
         /// Uzawa loop cap (default 30).
         #[serde(default = "default_max_augmentations")]
         max_augmentations: usize,
+        /// Coulomb interface friction coefficient (default 0).
+        #[serde(default)]
+        interface_friction: f64,
     },
 }
 
@@ -53,6 +59,7 @@ impl Default for ContactSpec {
         ContactSpec::Penalty {
             factor: default_penalty_factor(),
             stiffness_mpa_per_um: None,
+            interface_friction: 0.0,
         }
     }
 }
@@ -65,21 +72,33 @@ impl ContactSpec {
             ContactSpec::Penalty {
                 factor,
                 stiffness_mpa_per_um,
-            } => Box::new(Penalty::new(stiffness_mpa_per_um.unwrap_or(default_stiffness(
-                factor,
-                modulus,
-                element_size,
-            )))?),
+                interface_friction,
+            } => Box::new(
+                Penalty::new(stiffness_mpa_per_um.unwrap_or(default_stiffness(factor, modulus, element_size)))?
+                    .with_friction(interface_friction)?,
+            ),
             ContactSpec::AugmentedLagrange {
                 factor,
                 stiffness_mpa_per_um,
                 gap_tolerance,
                 max_augmentations,
-            } => Box::new(AugmentedLagrange::new(
-                stiffness_mpa_per_um.unwrap_or(default_stiffness(factor, modulus, element_size)),
-                gap_tolerance * element_size,
-                max_augmentations,
-            )?),
+                interface_friction,
+            } => Box::new(
+                AugmentedLagrange::new(
+                    stiffness_mpa_per_um.unwrap_or(default_stiffness(factor, modulus, element_size)),
+                    gap_tolerance * element_size,
+                    max_augmentations,
+                )?
+                .with_friction(interface_friction)?,
+            ),
         })
+    }
+
+    /// The interface friction coefficient.
+    pub fn interface_friction(&self) -> f64 {
+        match *self {
+            ContactSpec::Penalty { interface_friction, .. }
+            | ContactSpec::AugmentedLagrange { interface_friction, .. } => interface_friction,
+        }
     }
 }

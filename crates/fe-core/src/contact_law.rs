@@ -53,6 +53,14 @@ pub trait ContactLaw: Send + Sync {
     fn penetration_tolerance(&self) -> Option<f64> {
         None
     }
+    /// Coulomb coefficient of the interface (0: frictionless).
+    fn friction_coefficient(&self) -> f64 {
+        0.0
+    }
+    /// Tangential penalty stiffness of the stick state, MPa/µm (per unit length of face).
+    fn tangential_stiffness(&self) -> f64 {
+        0.0
+    }
     /// Upper bound on augmentation (Uzawa) loops.
     fn max_augmentations(&self) -> usize {
         0

@@ -107,6 +107,7 @@ pub fn indent(
         )));
     }
     let assembly_before = model.assembly_seconds;
+    model.friction_active = false;
     let total = pressure * model.mesh.width;
     let mut ns = settings.newton;
     ns.residual_tolerance = settings.relative_tolerance * total;
@@ -138,6 +139,7 @@ pub fn indent(
                 report.external_work = 0.5 * total * -u[top];
                 report.dissipation = c.evaluation.dissipation;
                 model.commit_history();
+                model.commit_contact(&u);
                 return finish(model, solver, &mut matrix, u, report, &ns, assembly_before);
             }
             Err(e) => {
@@ -187,6 +189,7 @@ pub fn indent(
         }
     }
     model.commit_history();
+    model.commit_contact(&u);
 
     // 2. Force control from the reaction found to the full load.
     let mut factor = reaction / total;
@@ -204,6 +207,7 @@ pub fn indent(
                 report.dissipation += c.evaluation.dissipation;
                 u = trial;
                 model.commit_history();
+                model.commit_contact(&u);
                 factor = target;
                 if c.iterations <= 6 {
                     increment *= 1.5;
@@ -268,6 +272,7 @@ fn finish(
             }
         }
         model.commit_history();
+        model.commit_contact(&u);
     }
     if let Some(top) = model.dofs.top_vertical {
         report.top_displacement = u[top];

@@ -208,6 +208,15 @@ pub struct CellModel {
     pub dt: f64,
     /// Per face node, the augmented-Lagrange multiplier, MPa.
     pub multipliers: Vec<f64>,
+    /// Per face node, the committed stick point of the Coulomb interface (x in the surface's
+    /// own frame, µm), `None` out of contact.
+    pub stick_points: Vec<Option<f64>>,
+    /// Interface friction work so far (ALLFD), µm²·MPa.
+    pub friction_work: f64,
+    /// Whether the Coulomb interface acts (the indentation runs frictionless: it imposes no
+    /// tangential motion, and stick–slip chatter at the growing contact edge would only stall
+    /// Newton there; sliding switches it on).
+    pub friction_active: bool,
     /// Seconds spent assembling.
     pub assembly_seconds: f64,
     volumetric: Volumetric,
@@ -292,6 +301,9 @@ impl CellModel {
             face_forces: None,
             dt: 0.0,
             multipliers: vec![0.0; n_face],
+            stick_points: vec![None; n_face],
+            friction_work: 0.0,
+            friction_active: true,
             assembly_seconds: 0.0,
             volumetric,
             geometry,
@@ -407,8 +419,20 @@ impl CellModel {
         Ok(eval)
     }
 
-    /// Contact state of every face node at `u` with its 2×2 tangent (row-major).
-    fn contact_nodes_with(&self, u: &[f64], law: &dyn ContactLaw) -> Vec<(ContactNode, [f64; 4])> {
+    /// Contact state of every face node at `u` with its 2×2 tangent (row-major; non-symmetric
+    /// for a slipping Coulomb interface) and the node's trial stick point.
+    ///
+    /// Coulomb interface (µ > 0): tangential gap `g_t = (ξ − ξ0)√(1 + s'²)` along the surface
+    /// from the committed stick point ξ0 (surface frame), trial traction `t = −ε_t g_t`; stick
+    /// while `|t| ≤ µ p` (tangent `ε_t t⊗t`), else slip with `t = ±µ p` (tangent
+    /// `±µ k t⊗n`, the normal stiffness k) and the stick point moved so that `|t| = µ p`.
+    fn contact_nodes_with(&self, u: &[f64], law: &dyn ContactLaw) -> Vec<(ContactNode, [f64; 4], Option<f64>)> {
+        let mu = if self.friction_active {
+            law.friction_coefficient()
+        } else {
+            0.0
+        };
+        let et = law.tangential_stiffness();
         self.mesh
             .bottom
             .iter()
@@ -422,13 +446,41 @@ impl CellModel {
                 let resp = law.normal(p.gap, self.multipliers[i]);
                 let l = self.tributary[i];
                 let (nv, t) = (p.normal, p.tangent);
-                let force = [resp.pressure * l * nv[0], resp.pressure * l * nv[1]];
+                let mut force = [resp.pressure * l * nv[0], resp.pressure * l * nv[1]];
                 let mut k = [0.0; 4];
                 for a in 0..2 {
                     for b in 0..2 {
                         k[2 * a + b] =
                             l * (resp.stiffness * nv[a] * nv[b] - resp.pressure * p.curvature_factor * t[a] * t[b]);
                     }
+                }
+                let mut stick = None;
+                if mu > 0.0 && resp.pressure > 0.0 && et > 0.0 {
+                    let xi = p.x_surface - self.placement.shift;
+                    let xi0 = self.stick_points[i].unwrap_or(xi);
+                    let arc = (1.0 + self.surface.slope(xi).powi(2)).sqrt();
+                    let trial = -et * (xi - xi0) * arc;
+                    let limit = mu * resp.pressure;
+                    let tt = if trial.abs() <= limit {
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                k[2 * a + b] += l * et * t[a] * t[b];
+                            }
+                        }
+                        stick = Some(xi0);
+                        trial
+                    } else {
+                        let sgn = trial.signum();
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                k[2 * a + b] += l * sgn * mu * resp.stiffness * t[a] * nv[b];
+                            }
+                        }
+                        stick = Some(xi + sgn * limit / (et * arc));
+                        sgn * limit
+                    };
+                    force[0] += l * tt * t[0];
+                    force[1] += l * tt * t[1];
                 }
                 let node = ContactNode {
                     x_ref: x0,
@@ -439,9 +491,28 @@ impl CellModel {
                     x_surface: p.x_surface,
                     tributary: l,
                 };
-                (node, k)
+                (node, k, stick)
             })
             .collect()
+    }
+
+    /// Accepts the interface state at the converged `u`: the stick points move to their trial
+    /// positions and the friction work `Σ µ p L |Δξ0| √(1 + s'²)` of the slipping nodes is added
+    /// to [`CellModel::friction_work`].
+    pub fn commit_contact(&mut self, u: &[f64]) {
+        let Some(c) = self.contact.as_deref() else { return };
+        if c.friction_coefficient() <= 0.0 || !self.friction_active {
+            return;
+        }
+        let mu = c.friction_coefficient();
+        let states = self.contact_nodes_with(u, c);
+        for (i, (node, _, stick)) in states.into_iter().enumerate() {
+            if let (Some(old), Some(new)) = (self.stick_points[i], stick) {
+                let arc = (1.0 + self.surface.slope(new).powi(2)).sqrt();
+                self.friction_work += mu * node.pressure * node.tributary * (new - old).abs() * arc;
+            }
+            self.stick_points[i] = stick;
+        }
     }
 
     /// Contact state of the face nodes at `u` (empty without a contact law).
@@ -462,7 +533,7 @@ impl CellModel {
         let nodes = self.contact_nodes_with(u, c);
         let mut max_pen: f64 = 0.0;
         let (mut change, mut norm) = (0.0, 0.0);
-        for (i, (n, _)) in nodes.iter().enumerate() {
+        for (i, (n, _, _)) in nodes.iter().enumerate() {
             max_pen = max_pen.max(-n.gap);
             let new = c.augmented_multiplier(n.gap, self.multipliers[i]);
             change += (new - self.multipliers[i]).powi(2);

@@ -2,7 +2,7 @@
 //!
 //! Convergence needs both the residual norm `‖R‖₂ ≤ residual_tolerance` and the last
 //! increment `‖Δu‖∞ ≤ increment_tolerance` (or a residual a thousand times below its
-//! tolerance, or an increment below a thousandth of its tolerance with the residual within 100× its tolerance).
+//! tolerance, or an increment below a tenth of its tolerance with the residual within 100× its tolerance).
 //!
 //! Line search ([`LineSearch`]): the step is always halved while the trial state cannot be
 //! evaluated (an inverted element, a non-finite residual), up to `max_line_search` times. On
@@ -105,13 +105,22 @@ pub fn solve(
     let mut rhs = vec![0.0; n];
     let mut u_trial = vec![0.0; n];
     let mut stats = Converged::default();
+    // With a Coulomb interface the problem has no potential: no energy line search.
+    let line_search = match settings.line_search {
+        LineSearch::Energy
+            if model.friction_active && model.contact.as_ref().is_some_and(|c| c.friction_coefficient() > 0.0) =>
+        {
+            LineSearch::Residual
+        }
+        other => other,
+    };
     let mut eval = model.evaluate(u, &mut r, Some(matrix))?;
     let mut res = masked_norm(&r, prescribed);
     let mut inc = f64::INFINITY;
     for it in 0..=settings.max_iterations {
         let done = (res <= settings.residual_tolerance
             && (inc <= settings.increment_tolerance || res <= 1e-3 * settings.residual_tolerance))
-            || (inc <= 1e-3 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
+            || (inc <= 0.1 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
         tracing::debug!(iteration = it, residual = res, increment = inc, "newton");
         if done || (it > 0 && res == 0.0) {
             stats.iterations = it;
@@ -159,7 +168,7 @@ pub fn solve(
                         best = Some((alpha, res_trial));
                     }
                     let noise = 1e-11 * (eval.potential_scale + trial.potential_scale);
-                    let accept = match settings.line_search {
+                    let accept = match line_search {
                         LineSearch::None => true,
                         LineSearch::Residual => {
                             res_trial <= (1.0 - 0.25 * alpha) * res || res_trial <= settings.residual_tolerance

@@ -119,6 +119,9 @@ pub fn slide(
     let period = model.surface.period();
     let mut matrix = model.matrix();
     let mut report = SlidingReport::default();
+    // The Coulomb interface acts from here on; the stick points start where the nodes are.
+    model.friction_active = true;
+    model.commit_contact(&u);
     // State at the start: evaluate once for the forces and energies.
     let mut r = vec![0.0; u.len()];
     model.dt = 0.0;
@@ -181,6 +184,7 @@ pub fn slide(
                     report.external_work += work;
                     previous = Some((std::mem::replace(&mut u, trial), ds));
                     model.commit_history();
+                    model.commit_contact(&u);
                     slid += ds;
                     time += dt;
                     let (fraction, penetration) = observe(model, &u);
@@ -191,7 +195,7 @@ pub fn slide(
                         force_y: ev.contact_force[1],
                         stored_energy: ev.stored_energy + ev.contact_energy,
                         viscous_dissipation: sample.viscous_dissipation + ev.dissipation,
-                        friction_work: 0.0,
+                        friction_work: model.friction_work,
                         contact_fraction: fraction,
                         penetration_um: penetration,
                     };

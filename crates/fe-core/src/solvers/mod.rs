@@ -2,9 +2,11 @@
 //! Jacobi-preconditioned conjugate-gradient solver on sprs matrices (iterative).
 
 mod faer_ldlt;
+mod faer_lu;
 mod sprs_pcg;
 
 pub use faer_ldlt::FaerLdlt;
+pub use faer_lu::FaerLu;
 pub use sprs_pcg::SprsPcg;
 
 use crate::sparse::CscMatrix;
@@ -67,6 +69,21 @@ mod tests {
     #[test]
     fn faer_ldlt_works() {
         check_solver(&mut FaerLdlt::default(), 1e-12);
+    }
+
+    #[test]
+    fn faer_lu_works() {
+        check_solver(&mut FaerLu::default(), 1e-12);
+        // A non-symmetric matrix.
+        let mut a = laplacian(50, 1.0);
+        let k = a.position(0, 1).unwrap();
+        a.values[k] = -0.3;
+        let mut s = FaerLu::default();
+        s.factorize(&a).unwrap();
+        let b: Vec<f64> = (0..50).map(|i| i as f64).collect();
+        let mut x = vec![0.0; 50];
+        s.solve(&b, &mut x).unwrap();
+        assert!(relative_residual(&a, &b, &x) < 1e-12);
     }
 
     #[test]
