@@ -35,10 +35,7 @@ impl AugmentedLagrange {
 impl AugmentedLagrange {
     /// With a Coulomb interface friction coefficient µ ≥ 0 (penalty stick, slip at |t| = µ p).
     pub fn with_friction(mut self, mu: f64) -> Result<Self, ContactError> {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(ContactError::Friction(mu));
-        }
-        self.friction = mu;
+        self.friction = crate::error::checked_friction(mu)?;
         Ok(self)
     }
 }

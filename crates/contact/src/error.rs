@@ -13,3 +13,12 @@ pub enum ContactError {
     #[error("gap tolerance must be positive (µm), got {0}")]
     Tolerance(f64),
 }
+
+/// Checks a Coulomb coefficient µ ≥ 0.
+pub fn checked_friction(mu: f64) -> Result<f64, ContactError> {
+    if mu.is_finite() && mu >= 0.0 {
+        Ok(mu)
+    } else {
+        Err(ContactError::Friction(mu))
+    }
+}

@@ -29,10 +29,7 @@ impl Penalty {
     /// With a Coulomb interface friction coefficient µ ≥ 0 (stick by a tangential penalty of the
     /// same stiffness, slip at |t| = µ p).
     pub fn with_friction(mut self, mu: f64) -> Result<Self, ContactError> {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(ContactError::Friction(mu));
-        }
-        self.friction = mu;
+        self.friction = crate::error::checked_friction(mu)?;
         Ok(self)
     }
 }
