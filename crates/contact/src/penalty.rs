@@ -88,7 +88,17 @@ mod tests {
     fn penalty_handles_errors() {
         assert_eq!(Penalty::new(0.0), Err(ContactError::Stiffness(0.0)));
         assert!(Penalty::new(f64::NAN).is_err());
-        assert_eq!(Penalty::new(1.0).unwrap().with_friction(-0.1), Err(ContactError::Friction(-0.1)));
-        assert_eq!(Penalty::new(1.0).unwrap().with_friction(0.025).unwrap().friction_coefficient(), 0.025);
+        assert_eq!(
+            Penalty::new(1.0).unwrap().with_friction(-0.1),
+            Err(ContactError::Friction(-0.1))
+        );
+        assert_eq!(
+            Penalty::new(1.0)
+                .unwrap()
+                .with_friction(0.025)
+                .unwrap()
+                .friction_coefficient(),
+            0.025
+        );
     }
 }
