@@ -44,10 +44,26 @@ pub fn project(surface: &dyn RoughSurface, placement: Placement, x: f64, y: f64)
         let f = (xi - x) + (h - y) * d1;
         let df = 1.0 + d1 * d1 + (h - y) * d2;
         let step = if df > 0.1 { f / df } else { f / (1.0 + d1 * d1) };
+        // Stay within an eighth of the shortest wavelength per step: on steep profiles a full
+        // step can jump to another flank.
+        let limit = 0.125 * surface.shortest_wavelength();
+        let step = step.clamp(-limit, limit);
         xi -= step;
         if step.abs() < 1e-13 * (1.0 + x.abs()) {
             break;
         }
+    }
+    // The sign of the gap must be the side of the graph the point is on; a projection that
+    // landed on a far flank (a local, not the global, closest point) falls back to the point
+    // straight below or above.
+    let below = y - s(x);
+    let trial_gap = {
+        let d1 = surface.slope(xi - placement.shift);
+        let n = (1.0 + d1 * d1).sqrt();
+        ((x - xi) * -d1 + (y - s(xi))) / n
+    };
+    if trial_gap * below < 0.0 && below.abs() > 1e-12 {
+        xi = x;
     }
     let (h, d1, d2) = (
         s(xi),
@@ -121,6 +137,47 @@ mod tests {
             assert!((hxx - c * t[0] * t[0]).abs() < 1e-4, "hxx {hxx} vs {}", c * t[0] * t[0]);
             assert!((hyy - c * t[1] * t[1]).abs() < 1e-4, "hyy");
             assert!((hxy - c * t[0] * t[1]).abs() < 1e-4, "hxy");
+        }
+    }
+
+    #[test]
+    fn gap_sign_follows_the_side_of_a_steep_profile() {
+        struct Steep;
+        impl RoughSurface for Steep {
+            fn describe(&self) -> String {
+                "steep".into()
+            }
+            fn period(&self) -> f64 {
+                11.11
+            }
+            fn shortest_wavelength(&self) -> f64 {
+                11.11
+            }
+            fn height(&self, x: f64) -> f64 {
+                (std::f64::consts::TAU * x / 11.11).cos()
+            }
+            fn slope(&self, x: f64) -> f64 {
+                -std::f64::consts::TAU / 11.11 * (std::f64::consts::TAU * x / 11.11).sin()
+            }
+            fn second_derivative(&self, x: f64) -> f64 {
+                -(std::f64::consts::TAU / 11.11).powi(2) * (std::f64::consts::TAU * x / 11.11).cos()
+            }
+            fn max_height(&self) -> f64 {
+                1.0
+            }
+        }
+        let pl = Placement { shift: 0.3, lift: 1.0 };
+        for i in 0..200 {
+            for dy in [-0.8, -0.2, -0.01, 0.01, 0.2, 1.5, 4.0] {
+                let x = -5.555 + 11.11 * i as f64 / 200.0;
+                let y = Steep.height(x - 0.3) - 1.0 + dy;
+                let p = project(&Steep, pl, x, y);
+                assert!(p.gap * dy > 0.0, "x {x}, dy {dy}: gap {}", p.gap);
+                assert!(
+                    p.gap.abs() <= dy.abs() + 1e-9,
+                    "the normal gap cannot exceed the vertical one"
+                );
+            }
         }
     }
 
