@@ -8,7 +8,7 @@ use material::linear_viscoelastic::LinearViscoelastic;
 
 use crate::error::AppError;
 use crate::output::write_atomic;
-use crate::svg::{log_x_plot, Panel, Series};
+use crate::svg::{log_x_plot, per_temperature, Panel};
 
 /// Frequencies of the curves: 1e-8 … 1e16 Hz, 10 points per decade.
 pub fn frequency_grid() -> Vec<f64> {
@@ -66,18 +66,13 @@ pub fn write_curves(dir: &Path, points: &[CurvePoint], temperatures: &[f64], tit
         );
     }
     write_atomic(&dir.join("curves.csv"), &csv)?;
-    let series = |value: &dyn Fn(&CurvePoint) -> f64| -> Vec<Series> {
-        temperatures
-            .iter()
-            .map(|&t| Series {
-                label: format!("{t} °C"),
-                points: points
-                    .iter()
-                    .filter(|p| p.temperature_c == t)
-                    .map(|p| (p.frequency_hz, value(p)))
-                    .collect(),
-            })
-            .collect()
+    let series = |value: &dyn Fn(&CurvePoint) -> f64| {
+        per_temperature(
+            temperatures,
+            points,
+            |p| p.temperature_c,
+            |p| (p.frequency_hz, value(p)),
+        )
     };
     let panels = [
         Panel {

@@ -14,7 +14,7 @@ use serde::Serialize;
 use crate::error::AppError;
 use crate::output::write_atomic;
 use crate::scene::Scene;
-use crate::svg::{log_x_plot, Panel, Series};
+use crate::svg::{log_x_plot, per_temperature, Panel};
 
 /// What a spectral run reports (`summary.json`; keys shared with the FE mean the same).
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -175,18 +175,8 @@ pub fn master_curves(
         );
     }
     write_atomic(&dir.join("mu_curves.csv"), &csv)?;
-    let series = |f: &dyn Fn(&SpectralSummary) -> f64| -> Vec<Series> {
-        temps
-            .iter()
-            .map(|&t| Series {
-                label: format!("{t} °C"),
-                points: all
-                    .iter()
-                    .filter(|s| s.temperature_c == t)
-                    .map(|s| (s.speed_mm_s, f(s)))
-                    .collect(),
-            })
-            .collect()
+    let series = |f: &dyn Fn(&SpectralSummary) -> f64| {
+        per_temperature(temps, &all, |s| s.temperature_c, |s| (s.speed_mm_s, f(s)))
     };
     let panels = [
         Panel {

@@ -23,6 +23,22 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
+/// One series per temperature: the items at temperature `t` (by `temperature`) as `(x, y)`.
+pub fn per_temperature<T>(
+    temps: &[f64],
+    items: &[T],
+    temperature: impl Fn(&T) -> f64,
+    xy: impl Fn(&T) -> (f64, f64),
+) -> Vec<Series> {
+    temps
+        .iter()
+        .map(|&t| Series {
+            label: format!("{t} °C"),
+            points: items.iter().filter(|i| temperature(i) == t).map(&xy).collect(),
+        })
+        .collect()
+}
+
 const COLORS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
 ];
