@@ -167,21 +167,17 @@ pub fn fit_dmta(
             .fold(0.0, f64::max)
     });
     let wiggle = tan_delta_wiggle(&fit.model, (lo, hi), spacing);
-    // Consistency: E'-only and joint fits, band by band.
-    let storage_fit = fit_prony(
-        &master,
-        &FitSettings {
-            target: FitTarget::Storage,
-            ..s.clone()
-        },
-    )?;
-    let joint_fit = fit_prony(
-        &master,
-        &FitSettings {
-            target: FitTarget::Both,
-            ..s.clone()
-        },
-    )?;
+    // Consistency: E'-only and joint fits, band by band (the main fit serves as one of them
+    // when its target is the same).
+    let with_target = |target: FitTarget| -> Result<PronyFit, MaterialError> {
+        if s.target == target {
+            Ok(fit.clone())
+        } else {
+            fit_prony(&master, &FitSettings { target, ..s.clone() })
+        }
+    };
+    let storage_fit = with_target(FitTarget::Storage)?;
+    let joint_fit = with_target(FitTarget::Both)?;
     let mut conflicts = Vec::new();
     let mut d = lo.log10().floor();
     while d < hi.log10() {
