@@ -163,6 +163,10 @@ pub struct Simulation {
     solver: Box<dyn LinearSolver>,
     start: Instant,
     mesh_s: f64,
+    /// The material's small-strain functions (E', tan δ at the excitation).
+    linear: material::linear_viscoelastic::LinearViscoelastic,
+    /// |E*| at the loading frequency, MPa (contact penalty and closed-form reference).
+    loading_modulus: f64,
 }
 
 impl Simulation {
@@ -172,7 +176,10 @@ impl Simulation {
         let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
         wiring::validate(&scene, surface.as_ref())?;
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period()))?;
-        let model = CellModel::new(wiring::cell_parts(&scene, mesh)?)?;
+        let law = wiring::material(&scene)?;
+        let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
+        let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
+        let model = CellModel::new(wiring::cell_parts(&scene, mesh, surface, law, loading_modulus)?)?;
         let solver = wiring::solver(&scene);
         let mesh_s = start.elapsed().as_secs_f64();
         Ok(Self {
@@ -181,6 +188,8 @@ impl Simulation {
             solver,
             start,
             mesh_s,
+            linear,
+            loading_modulus,
         })
     }
 
@@ -238,7 +247,7 @@ impl Simulation {
         }
         // The closed form with the rubber's modulus at the loading frequency (for a viscoelastic
         // rubber the glassy modulus would be meaningless here).
-        let reference_modulus = wiring::penalty_modulus(&self.scene, m.law.as_ref(), m.surface.as_ref())?;
+        let reference_modulus = self.loading_modulus;
         let westergaard = match self.scene.surface {
             SurfaceSpec::Sine {
                 wavelength_um,
@@ -335,10 +344,7 @@ impl Simulation {
             &s,
             &observe,
         )?;
-        let lv = self
-            .scene
-            .material
-            .linear_viscoelastic(self.scene.base_dir.as_deref())?;
+        let lv = &self.linear;
         let f = v / period;
         let e = lv.tensile_modulus(f, self.scene.temperature_c)?;
         let semi = SemiAnalytical {

@@ -6,6 +6,7 @@ use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::CellParts;
 use fe_core::solvers::{FaerLdlt, FaerLu, SprsPcg};
 use fe_core::{Constitutive, LinearSolver, RoughSurface};
+use material::linear_viscoelastic::LinearViscoelastic;
 
 use crate::error::AppError;
 use crate::scene::{ElementSpec, Scene, SolverSpec};
@@ -115,8 +116,12 @@ pub fn solver(scene: &Scene) -> Box<dyn LinearSolver> {
 /// sliding, else one over the indentation time). For a viscoelastic rubber this is far below
 /// the glassy modulus; scaling the penalty with the glassy one would make it 10²–10⁴ times too
 /// stiff for the rubbery response and spoil Newton's convergence.
-pub fn penalty_modulus(scene: &Scene, law: &dyn Constitutive, surface: &dyn RoughSurface) -> Result<f64, AppError> {
-    let lv = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
+pub fn penalty_modulus(
+    scene: &Scene,
+    lv: &LinearViscoelastic,
+    law: &dyn Constitutive,
+    surface: &dyn RoughSurface,
+) -> Result<f64, AppError> {
     if lv.prony.is_empty() {
         return Ok(law.plane_strain_modulus());
     }
@@ -129,14 +134,16 @@ pub fn penalty_modulus(scene: &Scene, law: &dyn Constitutive, surface: &dyn Roug
     Ok(lv.plane_strain_modulus(f, scene.temperature_c)?.norm())
 }
 
-/// Everything the cell model needs, from a scene and its (already built) mesh.
-pub fn cell_parts(scene: &Scene, mesh: CellMesh) -> Result<CellParts, AppError> {
-    let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
-    let law = material(scene)?;
-    let contact = scene.contact.build(
-        penalty_modulus(scene, law.as_ref(), surface.as_ref())?,
-        mesh.contact_size,
-    )?;
+/// Everything the cell model needs, from a scene, its (already built) mesh, surface and law,
+/// and the modulus the contact penalty is scaled with ([`penalty_modulus`]).
+pub fn cell_parts(
+    scene: &Scene,
+    mesh: CellMesh,
+    surface: Box<dyn RoughSurface>,
+    law: Box<dyn Constitutive>,
+    contact_modulus: f64,
+) -> Result<CellParts, AppError> {
+    let contact = scene.contact.build(contact_modulus, mesh.contact_size)?;
     let volumetric = match scene.numerics.element {
         ElementSpec::MeanDilatation => Volumetric::MeanDilatation,
         ElementSpec::Displacement => Volumetric::Full,
