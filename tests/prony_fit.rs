@@ -2,7 +2,7 @@
 //! C2 = 51.6 °C at −45 °C; exact master curve in epdm_master_m45C.csv).
 
 use material::dmta::{read_dmta, DmtaData, DmtaPoint};
-use material::fit_pipeline::{fit_dmta, Window};
+use material::fit_pipeline::{fit_dmta, FitOutcome, Window};
 use material::prony_fit::{fit_errors, tan_delta_wiggle, FitSettings, FitTarget};
 use std::path::Path;
 
@@ -19,15 +19,23 @@ fn exact_master() -> Vec<DmtaPoint> {
 
 const SPAN: (f64, f64) = (1e-12, 1e9);
 
+/// The 40-term joint fit of the isotherms, shared by the tests that read it.
+fn joint40() -> &'static FitOutcome {
+    static FIT: std::sync::OnceLock<FitOutcome> = std::sync::OnceLock::new();
+    FIT.get_or_init(|| {
+        fit_dmta(
+            &data("epdm_isotherms.csv"),
+            -45.0,
+            &FitSettings::new(40, FitTarget::Both),
+            None,
+        )
+        .unwrap()
+    })
+}
+
 #[test]
 fn wlf_is_recovered_from_the_isotherms() {
-    let o = fit_dmta(
-        &data("epdm_isotherms.csv"),
-        -45.0,
-        &FitSettings::new(40, FitTarget::Both),
-        None,
-    )
-    .unwrap();
+    let o = joint40();
     let w = o.wlf.unwrap();
     println!(
         "WLF: C1 = {:.3} (17.4), C2 = {:.2} °C (51.6), RMS {:.3} decades",
@@ -40,13 +48,7 @@ fn wlf_is_recovered_from_the_isotherms() {
 
 #[test]
 fn joint_40_term_fit_matches_the_exact_master_curve() {
-    let o = fit_dmta(
-        &data("epdm_isotherms.csv"),
-        -45.0,
-        &FitSettings::new(40, FitTarget::Both),
-        None,
-    )
-    .unwrap();
+    let o = joint40();
     let e = fit_errors(&o.fit.model, &exact_master(), Some(SPAN));
     println!(
         "40-term joint fit vs exact: RMS E' {:.3} %, max |Δ tan δ| {:.4}, fit {:.1} ms",
