@@ -29,6 +29,24 @@ pub struct IsochoricResponse {
     pub stored_energy: f64,
     /// Viscous dissipation density in this step, MPa (zero for elastic laws).
     pub dissipation: f64,
+    /// Incremental potential density of the step, MPa: a function of `F` (history fixed) whose
+    /// derivative is `stress`. The stored energy for an elastic law; for a viscoelastic one the
+    /// algorithmic energy of its time-discrete update (up to a constant of the step). The
+    /// Newton line search minimises its integral.
+    pub potential: f64,
+}
+
+impl IsochoricResponse {
+    /// The response of an elastic law: no dissipation, potential = stored energy.
+    pub fn elastic(stress: Matrix2<f64>, tangent: Matrix4<f64>, stored_energy: f64) -> Self {
+        Self {
+            stress,
+            tangent,
+            stored_energy,
+            dissipation: 0.0,
+            potential: stored_energy,
+        }
+    }
 }
 
 /// Volumetric energy `U(J)` and its first two derivatives.
@@ -86,6 +104,19 @@ pub trait Constitutive: Send + Sync {
         history_old: &[f64],
         history_new: &mut [f64],
     ) -> Result<IsochoricResponse, ConstitutiveError>;
+    /// Stress, tangent, potential and history update as [`Constitutive::isochoric`], where
+    /// `stored_energy` and `dissipation` may be left at zero: the Newton iterations call this,
+    /// and only the converged state's energies are booked. Laws whose energies are not cheap
+    /// (many Prony branches) override it.
+    fn isochoric_stress(
+        &self,
+        f: &Matrix2<f64>,
+        dt: f64,
+        history_old: &[f64],
+        history_new: &mut [f64],
+    ) -> Result<IsochoricResponse, ConstitutiveError> {
+        self.isochoric(f, dt, history_old, history_new)
+    }
     /// Called by the assembly before every evaluation with the step's time step (s), so that a
     /// rate-dependent law can compute its per-step factors once instead of at every
     /// integration point. The law must still accept any `dt` in [`Constitutive::isochoric`].

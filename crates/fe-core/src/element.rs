@@ -42,6 +42,17 @@ pub struct ElementOutput {
     pub stored_energy: f64,
     /// Viscous dissipation of the element in this step.
     pub dissipation: f64,
+    /// Incremental potential of the element (see [`crate::IsochoricResponse::potential`]).
+    pub potential: f64,
+}
+
+/// What an element evaluation computes besides the residual.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Request {
+    /// The tangent stiffness (else left zero).
+    pub tangent: bool,
+    /// Stored energy and dissipation (else they may be left zero; the potential is always there).
+    pub energies: bool,
 }
 
 /// A failed point evaluation with the integration point (4 = element-level volumetric part).
@@ -177,7 +188,10 @@ pub fn q4_element(
         dt,
         history_old,
         history_new,
-        want_tangent,
+        Request {
+            tangent: want_tangent,
+            energies: true,
+        },
     )
 }
 
@@ -191,8 +205,9 @@ pub fn q4_element_with(
     dt: f64,
     history_old: &[f64],
     history_new: &mut [f64],
-    want_tangent: bool,
+    request: Request,
 ) -> Result<ElementOutput, PointFailure> {
+    let want_tangent = request.tangent;
     let hl = law.history_len();
     let small = law.kinematics() == Kinematics::Small;
     let mut out = ElementOutput {
@@ -200,6 +215,7 @@ pub fn q4_element_with(
         tangent: SMatrix::zeros(),
         stored_energy: 0.0,
         dissipation: 0.0,
+        potential: 0.0,
     };
     let uv = SVector::<f64, 8>::from_column_slice(u);
     let coords = &geometry.coords;
@@ -212,7 +228,12 @@ pub fn q4_element_with(
             &history_old[gp * hl..(gp + 1) * hl],
             &mut history_new[gp * hl..(gp + 1) * hl],
         );
-        let iso = law.isochoric(&f, dt, ho, hn).map_err(|e| (gp, e))?;
+        let iso = if request.energies {
+            law.isochoric(&f, dt, ho, hn)
+        } else {
+            law.isochoric_stress(&f, dt, ho, hn)
+        }
+        .map_err(|e| (gp, e))?;
         let mut p = SVector::<f64, 4>::new(
             iso.stress[(0, 0)],
             iso.stress[(0, 1)],
@@ -223,6 +244,7 @@ pub fn q4_element_with(
         let w = det0; // Gauss weights are 1 for the 2×2 rule.
         out.stored_energy += w * iso.stored_energy;
         out.dissipation += w * iso.dissipation;
+        out.potential += w * iso.potential;
         if volumetric == Volumetric::Full {
             let (j, dj, d2j) = if small {
                 (
@@ -247,6 +269,7 @@ pub fn q4_element_with(
             }
             let vol = law.volumetric(j);
             out.stored_energy += w * vol.energy;
+            out.potential += w * vol.energy;
             p += vol.pressure * dj;
             a += vol.stiffness * dj * dj.transpose() + vol.pressure * d2j;
         }
@@ -272,6 +295,7 @@ pub fn q4_element_with(
         }
         let vol = law.volumetric(theta);
         out.stored_energy += volume * vol.energy;
+        out.potential += volume * vol.energy;
         out.residual += vol.pressure * grad;
         if want_tangent {
             out.tangent += (vol.stiffness / volume) * grad * grad.transpose();
@@ -331,12 +355,7 @@ mod tests {
                 * (2.0 * jm * Matrix4::identity() + 2.0 * djm * (fv * cof.transpose() + cof * fv.transpose())
                     - (2.0 / 3.0) * i1 * (djm / j - jm / (j * j)) * cof * cof.transpose()
                     - (2.0 / 3.0) * jm * i1 / j * d2j);
-            Ok(IsochoricResponse {
-                stress: Matrix2::new(p[0], p[1], p[2], p[3]),
-                tangent: a,
-                stored_energy: self.c10 * (jm * i1 - 3.0),
-                dissipation: 0.0,
-            })
+            Ok(IsochoricResponse::elastic(Matrix2::new(p[0], p[1], p[2], p[3]), a, self.c10 * (jm * i1 - 3.0)))
         }
         fn volumetric(&self, j: f64) -> VolumetricResponse {
             VolumetricResponse {

@@ -30,6 +30,7 @@ pub mod rough_surface;
 pub mod sliding;
 pub mod solvers;
 pub mod sparse;
+pub mod translation;
 
 pub use constitutive::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, VolumetricResponse};
 pub use contact_law::{ContactLaw, NormalResponse};

@@ -12,7 +12,7 @@ use crate::constitutive::Constitutive;
 use crate::contact_geometry::{project, Placement};
 use crate::contact_law::ContactLaw;
 use crate::dofs::{DofMap, TopCondition};
-use crate::element::{q4_element_with, ElementGeometry, ElementOutput, Volumetric};
+use crate::element::{q4_element_with, ElementGeometry, ElementOutput, Request, Volumetric};
 use crate::error::FeError;
 use crate::mesh::CellMesh;
 use crate::rough_surface::RoughSurface;
@@ -160,14 +160,18 @@ pub struct Evaluation {
     pub dissipation: f64,
     /// Total contact force on the rubber, µm·MPa.
     pub contact_force: [f64; 2],
-    /// Total potential `Π = W + Φ_contact − f_ext·u` (µm²·MPa) whose gradient is the residual
-    /// (for elastic laws; for viscoelastic ones the stored energy stands in for the
-    /// incremental potential).
+    /// Total incremental potential `Π = W_alg + Φ_contact − f_ext·u` (µm²·MPa) whose gradient
+    /// is the residual (`W_alg`: the laws' [`crate::IsochoricResponse::potential`]; the stored
+    /// energy for elastic laws).
     pub potential: f64,
     /// `Σ |terms of Π|`, the scale of its round-off.
     pub potential_scale: f64,
     /// Energy stored in the contact penalty springs, µm²·MPa.
     pub contact_energy: f64,
+    /// `stored_energy` and `dissipation` were computed (see [`CellModel::evaluate_with`]).
+    pub has_energies: bool,
+    /// Face nodes carrying contact pressure.
+    pub nodes_in_contact: usize,
 }
 
 /// Everything the cell model is built from.
@@ -332,12 +336,25 @@ impl CellModel {
         self.history_committed.copy_from_slice(&self.history_trial);
     }
 
-    /// Residual (and tangent) at `u`; `tangent` must have the model's pattern.
+    /// Residual (and tangent) at `u` with all energies; `tangent` must have the model's pattern.
     pub fn evaluate(
         &mut self,
         u: &[f64],
         residual: &mut [f64],
+        tangent: Option<&mut CscMatrix>,
+    ) -> Result<Evaluation, FeError> {
+        self.evaluate_with(u, residual, tangent, true)
+    }
+
+    /// As [`CellModel::evaluate`]; with `energies = false` a law may skip its stored energy and
+    /// dissipation (a 40-term viscoelastic law spends most of its time there), which the
+    /// Newton iterations do not need: their line search uses the potential.
+    pub fn evaluate_with(
+        &mut self,
+        u: &[f64],
+        residual: &mut [f64],
         mut tangent: Option<&mut CscMatrix>,
+        energies: bool,
     ) -> Result<Evaluation, FeError> {
         let start = Instant::now();
         residual.iter_mut().for_each(|r| *r = 0.0);
@@ -345,6 +362,10 @@ impl CellModel {
             k.clear();
         }
         let want_tangent = tangent.is_some();
+        let request = Request {
+            tangent: want_tangent,
+            energies,
+        };
         self.law.prepare_time_step(self.dt);
         let slot = self.history_len.max(1);
         let hl = self.history_len;
@@ -359,7 +380,7 @@ impl CellModel {
             .map(|(e, (((el, sc), h_old), h_new))| {
                 let mut ul = [0.0; 8];
                 sc.gather(u, &mut ul);
-                q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], want_tangent).map_err(
+                q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], request).map_err(
                     |(point, source)| FeError::Constitutive {
                         element: e,
                         point,
@@ -368,11 +389,15 @@ impl CellModel {
                 )
             })
             .collect();
-        let mut eval = Evaluation::default();
+        let mut eval = Evaluation {
+            has_energies: energies || self.history_len == 0,
+            ..Evaluation::default()
+        };
         for (out, sc) in outputs.into_iter().zip(&self.element_scatter) {
             let out = out?;
             eval.stored_energy += out.stored_energy;
-            eval.potential_scale += out.stored_energy.abs();
+            eval.potential += out.potential;
+            eval.potential_scale += out.potential.abs();
             eval.dissipation += out.dissipation;
             let k = out.tangent.transpose(); // column-major storage → row-major slice
             sc.add(
@@ -382,7 +407,6 @@ impl CellModel {
                 tangent.as_deref_mut(),
             );
         }
-        eval.potential = eval.stored_energy;
         if let Some(c) = self.contact.as_deref() {
             for (i, state) in self.contact_nodes_with(u, c).into_iter().enumerate() {
                 let phi = self.tributary[i] * c.potential(state.0.gap, self.multipliers[i]);
@@ -391,6 +415,7 @@ impl CellModel {
                 eval.potential_scale += phi;
                 eval.contact_force[0] += state.0.force[0];
                 eval.contact_force[1] += state.0.force[1];
+                eval.nodes_in_contact += usize::from(state.0.pressure > 0.0);
                 let k = want_tangent.then_some(&state.1[..]);
                 self.node_scatter[i].add(
                     &[-state.0.force[0], -state.0.force[1]],

@@ -15,6 +15,10 @@
 //! * `Residual`: backtrack until `‖R(u + αΔu)‖ ≤ (1 − α/4)‖R(u)‖`, keeping the best trial.
 //! * `None`: full Newton steps.
 //!
+//! Under a top load (the shared top displacement free), a trial that opens every contact node
+//! of a state in contact is rejected like an unevaluable one: the cell would float, and the
+//! next tangent would be singular in its vertical motion.
+//!
 //! No hidden damping; one `debug` log row per iteration.
 
 use std::time::Instant;
@@ -114,7 +118,8 @@ pub fn solve(
         }
         other => other,
     };
-    let mut eval = model.evaluate(u, &mut r, Some(matrix))?;
+    let mut eval = model.evaluate_with(u, &mut r, Some(matrix), false)?;
+    let force_controlled = model.dofs.top_vertical.is_some_and(|t| !prescribed.contains(&t)) && model.load != 0.0;
     let mut res = masked_norm(&r, prescribed);
     let mut inc = f64::INFINITY;
     for it in 0..=settings.max_iterations {
@@ -123,6 +128,10 @@ pub fn solve(
             || (inc <= 0.1 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
         tracing::debug!(iteration = it, residual = res, increment = inc, "newton");
         if done || (it > 0 && res == 0.0) {
+            if !eval.has_energies {
+                // The iterations skipped the energies: book them at the solution.
+                eval = model.evaluate(u, &mut r_trial, None)?;
+            }
             stats.iterations = it;
             stats.residual_norm = res;
             stats.evaluation = eval;
@@ -161,9 +170,12 @@ pub fn solve(
             for i in 0..n {
                 u_trial[i] = u[i] + alpha * du[i];
             }
-            if let Ok(trial) = model.evaluate(&u_trial, &mut r_trial, Some(matrix)) {
+            if let Ok(trial) = model.evaluate_with(&u_trial, &mut r_trial, Some(matrix), false) {
                 let res_trial = masked_norm(&r_trial, prescribed);
-                if res_trial.is_finite() {
+                // Under a top load a state without contact is never nearer the solution, and
+                // its tangent is singular in the cell's vertical motion: halve the step.
+                let contact_lost = force_controlled && eval.nodes_in_contact > 0 && trial.nodes_in_contact == 0;
+                if res_trial.is_finite() && !contact_lost {
                     if best.is_none_or(|(_, b)| res_trial < b) {
                         best = Some((alpha, res_trial));
                     }
@@ -202,7 +214,7 @@ pub fn solve(
                 for i in 0..n {
                     u_trial[i] = u[i] + alpha * du[i];
                 }
-                let trial = model.evaluate(&u_trial, &mut r_trial, Some(matrix))?;
+                let trial = model.evaluate_with(&u_trial, &mut r_trial, Some(matrix), false)?;
                 (alpha, trial, masked_norm(&r_trial, prescribed))
             }
         };

@@ -3,7 +3,9 @@
 //! once steady (the per-period mean of µ_force changes by less than `steady_tolerance` between
 //! two periods) or after `max_periods`.
 //!
-//! Each step moves the surface by the slide increment (cut back by halves when Newton fails)
+//! Each step moves the surface by the slide increment (cut back by halves when Newton fails,
+//! and grown back by doubling after four clean steps; the predictor is the field translated with
+//! the surface, [`crate::translation`])
 //! at the constant top load; the time step is the increment over the current speed. Recorded
 //! per step: time, slide distance, contact forces, stored energy (ALLSE: strain + contact
 //! springs), cumulative viscous dissipation (ALLCD), interface friction work (ALLFD, zero for a
@@ -16,6 +18,7 @@ use crate::friction_estimator::{SlidingHistory, SlidingSample};
 use crate::linear_solver::LinearSolver;
 use crate::model::CellModel;
 use crate::newton::{self, NewtonSettings};
+use crate::translation::RowTranslation;
 
 /// Sliding settings (µm, s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,7 +118,8 @@ pub fn slide(
     let total = model.load;
     let mut ns = s.newton;
     ns.residual_tolerance = s.relative_tolerance * total;
-    ns.increment_tolerance = 1e-7 * model.mesh.contact_size;
+    // 10⁻⁵ of an element: far below what any output resolves, above the residual floor.
+    ns.increment_tolerance = 1e-5 * model.mesh.contact_size;
     let period = model.surface.period();
     let mut matrix = model.matrix();
     let mut report = SlidingReport::default();
@@ -149,11 +153,19 @@ pub fn slide(
     let mut slid = 0.0;
     let mut time = start_time;
     let mut steady_slid = 0.0;
-    let mut previous: Option<(Vec<f64>, f64)> = None;
+    let translation = RowTranslation::new(&model.mesh);
+    // The part of the last step that the translation did not predict (the drag of the stuck
+    // face, the creep of the mean indentation, the approach to steady state), per µm slid.
+    let mut unexplained: Option<Vec<f64>> = None;
+    let mut carried = vec![0.0; u.len()];
+    // The current increment: halved on a failed step, doubled back (up to the setting) after
+    // four steps in a row that converged at the first attempt.
+    let mut increment = s.slide_increment;
+    let mut clean_steps = 0;
     let mut next_period_end = if acc_distance > 0.0 { f64::INFINITY } else { period };
     loop {
         let accelerating = slid < acc_distance - 1e-12;
-        let mut ds = s.slide_increment;
+        let mut ds = increment;
         if accelerating {
             ds = ds.min(acc_distance - slid);
         }
@@ -168,11 +180,14 @@ pub fn slide(
             };
             model.placement.shift = -(slid + ds);
             model.dt = dt;
-            let mut trial = u.clone();
-            // Predictor: extrapolate the last step (steady sliding translates the field).
-            if let Some((prev, ds_prev)) = &previous {
-                let r = ds / ds_prev;
-                trial.iter_mut().zip(prev).for_each(|(t, p)| *t += r * (*t - p));
+            // Predictor: the field translated with the surface (exact in steady sliding) plus
+            // the last step's unexplained change, translated and scaled to this increment.
+            let mut translated = u.clone();
+            translation.translate(&model.mesh, &model.dofs, &u, -ds, &mut translated);
+            let mut trial = translated.clone();
+            if let Some(rate) = &unexplained {
+                translation.translate(&model.mesh, &model.dofs, rate, -ds, &mut carried);
+                trial.iter_mut().zip(&carried).for_each(|(t, c)| *t += ds * c);
             }
             match newton::solve(model, solver, &mut matrix, &mut trial, &[], &ns) {
                 Ok(c) => {
@@ -182,7 +197,8 @@ pub fn slide(
                     let ev = c.evaluation;
                     let work = 0.5 * (sample.force_x + ev.contact_force[0]) * (-ds) + total * -(trial[top] - u[top]);
                     report.external_work += work;
-                    previous = Some((std::mem::replace(&mut u, trial), ds));
+                    unexplained = Some(trial.iter().zip(&translated).map(|(a, b)| (a - b) / ds).collect());
+                    u = trial;
                     model.commit_history();
                     model.commit_contact(&u);
                     slid += ds;
@@ -201,6 +217,16 @@ pub fn slide(
                     };
                     report.history.samples.push(sample);
                     report.steps += 1;
+                    if attempts > 0 {
+                        increment = ds;
+                        clean_steps = 0;
+                    } else {
+                        clean_steps += 1;
+                        if clean_steps >= 4 && increment < s.slide_increment {
+                            increment = (2.0 * increment).min(s.slide_increment);
+                            clean_steps = 0;
+                        }
+                    }
                     break;
                 }
                 Err(e) => {

@@ -73,12 +73,7 @@ impl Constitutive for LinearElastic {
                 }
             }
         }
-        Ok(IsochoricResponse {
-            stress,
-            tangent,
-            stored_energy: g * dev_norm2,
-            dissipation: 0.0,
-        })
+        Ok(IsochoricResponse::elastic(stress, tangent, g * dev_norm2))
     }
 
     fn volumetric(&self, j: f64) -> VolumetricResponse {

@@ -66,12 +66,7 @@ impl MooneyRivlin {
         );
         let s33 = 2.0 * (w_1 + w_2 * (i1 - 1.0) + 0.5 * w_j * j);
         Ok((
-            IsochoricResponse {
-                stress,
-                tangent,
-                stored_energy: w,
-                dissipation: 0.0,
-            },
+            IsochoricResponse::elastic(stress, tangent, w),
             s33,
         ))
     }

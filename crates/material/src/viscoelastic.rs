@@ -167,6 +167,85 @@ impl Viscoelastic {
     }
 }
 
+impl Viscoelastic {
+    /// The step update; `ENERGIES` adds the stored energy and the step's dissipation.
+    fn respond<const ENERGIES: bool>(
+        &self,
+        f: &Matrix2<f64>,
+        dt: f64,
+        history_old: &[f64],
+        history_new: &mut [f64],
+    ) -> Result<IsochoricResponse, ConstitutiveError> {
+        let (base, s33) = self.base.response_with_out_of_plane(f)?;
+        let finv = f
+            .try_inverse()
+            .ok_or(ConstitutiveError::InvertedElement { det_f: f.determinant() })?;
+        let s2 = finv * base.stress;
+        let s_new = [s2[(0, 0)], s2[(1, 1)], 0.5 * (s2[(0, 1)] + s2[(1, 0)]), s33];
+        let s_old = &history_old[..NS];
+        let ds: [f64; NS] = std::array::from_fn(|k| s_new[k] - s_old[k]);
+        let e_inf = self.prony.relaxed_fraction();
+        let g0 = 2.0 * (self.base.c10 + self.base.c01);
+        let mut total: [f64; NS] = std::array::from_fn(|k| e_inf * s_new[k]);
+        let mut g_alg = e_inf;
+        let mut stored = if ENERGIES { e_inf * base.stored_energy } else { 0.0 };
+        let mut dissipation = 0.0;
+        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
+        for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
+            let e = term.fraction;
+            let q_old = &history_old[NS * (i + 1)..NS * (i + 2)];
+            let bf = prepared.map_or_else(|| branch_factors(dt, tau), |p| p.factors[i]);
+            let (xi, decay, gam) = (bf.xi, bf.decay, bf.gamma);
+            let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * ds[k]);
+            history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
+            for k in 0..NS {
+                total[k] += q_new[k];
+            }
+            g_alg += e * gam;
+            if ENERGIES && e > 0.0 {
+                let gi = e * g0;
+                stored += dev_norm2(&q_new) / (4.0 * gi);
+                if xi > 0.0 {
+                    // q(s) = Q_old e^{−s/τ} + b (1 − e^{−s/τ}), b = e ΔS/ξ.
+                    let integral = dev_norm2(q_old) * bf.i2
+                        + 2.0 * e * dev_dot(q_old, &ds) * bf.i4_over_xi
+                        + e * e * dev_norm2(&ds) * bf.i3_over_xi2;
+                    dissipation += integral / (2.0 * gi * tau);
+                }
+            }
+        }
+        history_new[..NS].copy_from_slice(&s_new);
+        // Algorithmic energy g W_iso(C) + H : E with H = S − g S_iso fixed in the step
+        // (E = (C − I)/2, E33 = 0): its F-derivative is F (g S_iso + H) = P.
+        let c = f.transpose() * f;
+        let h: [f64; NS] = std::array::from_fn(|k| total[k] - g_alg * s_new[k]);
+        let potential = g_alg * base.stored_energy
+            + 0.5 * (h[0] * (c[(0, 0)] - 1.0) + h[1] * (c[(1, 1)] - 1.0) + 2.0 * h[2] * c[(0, 1)]);
+        let s_tot = Matrix2::new(total[0], total[2], total[2], total[1]);
+        let s_iso = Matrix2::new(s_new[0], s_new[2], s_new[2], s_new[1]);
+        let stress = f * s_tot;
+        let mut tangent = g_alg * base.tangent;
+        let geometric = s_tot - g_alg * s_iso;
+        for i in 0..2 {
+            for jj in 0..2 {
+                for ll in 0..2 {
+                    tangent[(2 * i + jj, 2 * i + ll)] += geometric[(jj, ll)];
+                }
+            }
+        }
+        if !stress.iter().all(|v| v.is_finite()) {
+            return Err(ConstitutiveError::Invalid("non-finite viscoelastic stress".into()));
+        }
+        Ok(IsochoricResponse {
+            stress,
+            tangent,
+            stored_energy: stored,
+            dissipation,
+            potential,
+        })
+    }
+}
+
 impl Constitutive for Viscoelastic {
     fn name(&self) -> String {
         let shift = match self.shift {
@@ -207,66 +286,17 @@ impl Constitutive for Viscoelastic {
         history_old: &[f64],
         history_new: &mut [f64],
     ) -> Result<IsochoricResponse, ConstitutiveError> {
-        let (base, s33) = self.base.response_with_out_of_plane(f)?;
-        let finv = f
-            .try_inverse()
-            .ok_or(ConstitutiveError::InvertedElement { det_f: f.determinant() })?;
-        let s2 = finv * base.stress;
-        let s_new = [s2[(0, 0)], s2[(1, 1)], 0.5 * (s2[(0, 1)] + s2[(1, 0)]), s33];
-        let s_old = &history_old[..NS];
-        let ds: [f64; NS] = std::array::from_fn(|k| s_new[k] - s_old[k]);
-        let e_inf = self.prony.relaxed_fraction();
-        let g0 = 2.0 * (self.base.c10 + self.base.c01);
-        let mut total: [f64; NS] = std::array::from_fn(|k| e_inf * s_new[k]);
-        let mut g_alg = e_inf;
-        let mut stored = e_inf * base.stored_energy;
-        let mut dissipation = 0.0;
-        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
-        for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
-            let e = term.fraction;
-            let q_old = &history_old[NS * (i + 1)..NS * (i + 2)];
-            let bf = prepared.map_or_else(|| branch_factors(dt, tau), |p| p.factors[i]);
-            let (xi, decay, gam) = (bf.xi, bf.decay, bf.gamma);
-            let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * ds[k]);
-            history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
-            for k in 0..NS {
-                total[k] += q_new[k];
-            }
-            g_alg += e * gam;
-            if e > 0.0 {
-                let gi = e * g0;
-                stored += dev_norm2(&q_new) / (4.0 * gi);
-                if xi > 0.0 {
-                    // q(s) = Q_old e^{−s/τ} + b (1 − e^{−s/τ}), b = e ΔS/ξ.
-                    let integral = dev_norm2(q_old) * bf.i2
-                        + 2.0 * e * dev_dot(q_old, &ds) * bf.i4_over_xi
-                        + e * e * dev_norm2(&ds) * bf.i3_over_xi2;
-                    dissipation += integral / (2.0 * gi * tau);
-                }
-            }
-        }
-        history_new[..NS].copy_from_slice(&s_new);
-        let s_tot = Matrix2::new(total[0], total[2], total[2], total[1]);
-        let s_iso = Matrix2::new(s_new[0], s_new[2], s_new[2], s_new[1]);
-        let stress = f * s_tot;
-        let mut tangent = g_alg * base.tangent;
-        let geometric = s_tot - g_alg * s_iso;
-        for i in 0..2 {
-            for jj in 0..2 {
-                for ll in 0..2 {
-                    tangent[(2 * i + jj, 2 * i + ll)] += geometric[(jj, ll)];
-                }
-            }
-        }
-        if !stress.iter().all(|v| v.is_finite()) {
-            return Err(ConstitutiveError::Invalid("non-finite viscoelastic stress".into()));
-        }
-        Ok(IsochoricResponse {
-            stress,
-            tangent,
-            stored_energy: stored,
-            dissipation,
-        })
+        self.respond::<true>(f, dt, history_old, history_new)
+    }
+
+    fn isochoric_stress(
+        &self,
+        f: &Matrix2<f64>,
+        dt: f64,
+        history_old: &[f64],
+        history_new: &mut [f64],
+    ) -> Result<IsochoricResponse, ConstitutiveError> {
+        self.respond::<false>(f, dt, history_old, history_new)
     }
 
     fn prepare_time_step(&mut self, dt: f64) {

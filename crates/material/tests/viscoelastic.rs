@@ -302,3 +302,43 @@ fn hard_cases_give_no_nan() {
         }
     }
 }
+
+/// The incremental potential the Newton line search minimises: its central-difference
+/// F-derivative is the stress (history fixed), from a non-trivial history, 40 terms; the
+/// stress-only path gives the same stress, tangent, potential and history as the full one.
+#[test]
+fn incremental_potential_is_the_stress_potential_and_the_stress_path_matches() {
+    let l = law(&spectrum(40, 24.0), 2e3);
+    let (_, h) = drive(
+        &l,
+        &[Matrix2::new(1.1, 0.2, 0.0, 0.95), Matrix2::new(1.3, 0.1, -0.1, 0.8)],
+        1e-3,
+    );
+    let f = Matrix2::new(1.2, 0.3, -0.05, 0.85);
+    for dt in [1e-9, 1e-3, 1.0, 1e6] {
+        let mut hn = h.clone();
+        let full = l.isochoric(&f, dt, &h, &mut hn).unwrap();
+        let mut hs = h.clone();
+        let fast = l.isochoric_stress(&f, dt, &h, &mut hs).unwrap();
+        assert_eq!(hn, hs);
+        assert_eq!(full.stress, fast.stress);
+        assert_eq!(full.tangent, fast.tangent);
+        assert_eq!(full.potential, fast.potential);
+        let d = 1e-6;
+        let scale = full.stress.abs().max();
+        for (i, j) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let mut fp = f;
+            fp[(i, j)] += d;
+            let mut fm = f;
+            fm[(i, j)] -= d;
+            let wp = l.isochoric_stress(&fp, dt, &h, &mut hs).unwrap().potential;
+            let wm = l.isochoric_stress(&fm, dt, &h, &mut hs).unwrap().potential;
+            let fd = (wp - wm) / (2.0 * d);
+            assert!(
+                (fd - full.stress[(i, j)]).abs() < 1e-6 * scale,
+                "dt = {dt}, P{i}{j}: ∂W/∂F = {fd} vs {}",
+                full.stress[(i, j)]
+            );
+        }
+    }
+}
