@@ -150,6 +150,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
+        /// Override a key in every scene (as for `run`), e.g. --set mesh.contact_size_um=0.5
+        /// for a quicker, coarser study. Repeatable.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
     },
     /// Time a scene: run it several times and print the median time and its split.
     Bench {
@@ -362,10 +366,15 @@ written   {} (+ .fit.md, .fit.svg)",
                 dir.display()
             );
         }
-        Command::Sweep { inputs, jobs, out } => {
+        Command::Sweep {
+            inputs,
+            jobs,
+            out,
+            overrides,
+        } => {
             let files = hysfric::sweep::collect_scenes(&inputs)?;
             let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            let table = hysfric::sweep::sweep(&files, &out, jobs)?;
+            let table = hysfric::sweep::sweep(&files, &out, jobs, &overrides)?;
             print!("{table}");
             println!("written   {}/table.md, {}/table.csv", out.display(), out.display());
         }

@@ -290,6 +290,16 @@ mod tests {
         assert!(matches!(s.contact, ContactSpec::Penalty { .. }));
         let d = Scene::default_scene(&[]).unwrap();
         assert!(matches!(d.surface, SurfaceSpec::Sine { .. }));
+        assert_eq!(d.loading.speed_mm_s, 10.0);
+    }
+
+    /// The default scene inlines the shipped 40-term joint fit; the two must not drift apart.
+    #[test]
+    fn default_scene_material_is_the_shipped_joint_fit() {
+        let d = Scene::default_scene(&[]).unwrap();
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/epdm_joint40.ron");
+        let shipped = MaterialSpec::from_ron(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+        assert_eq!(d.material, shipped);
     }
 
     #[test]

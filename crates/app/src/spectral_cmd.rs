@@ -41,6 +41,14 @@ pub struct SpectralSummary {
     pub speed_mm_s: f64,
     /// Temperature, °C.
     pub temperature_c: f64,
+    /// Excitation frequency v/λ of the cell period, Hz.
+    pub excitation_hz: f64,
+    /// Tensile storage modulus E' at the excitation, MPa.
+    pub storage_at_excitation_mpa: f64,
+    /// tan δ at the excitation.
+    pub tan_delta_at_excitation: f64,
+    /// The semi-analytical µ0 = π (E'/p) tan δ (h/λ)³ with this run's h.
+    pub mu_semi_analytical: f64,
     /// Wall-clock time, s.
     pub wall_s: f64,
 }
@@ -93,8 +101,20 @@ pub fn solve(
             lift: surface.max_height(),
         },
     );
+    let excitation_hz = 1e3 * speed_mm_s / surface.period();
+    let e = lv.tensile_modulus(excitation_hz, t_c)?;
+    let semi = postproc::friction::SemiAnalytical {
+        storage_mpa: e.storage,
+        tan_delta: e.tan_delta(),
+        pressure_mpa: scene.loading.pressure_mpa,
+        wavelength_um: surface.period(),
+    };
     let summary = SpectralSummary {
         estimator: "spectral".into(),
+        excitation_hz,
+        storage_at_excitation_mpa: e.storage,
+        tan_delta_at_excitation: e.tan_delta(),
+        mu_semi_analytical: semi.mu(s.penetration_um),
         mu_spectral: sol.mu,
         contact_fraction: s.contact_fraction,
         penetration_um: s.penetration_um,

@@ -44,8 +44,8 @@ pub fn collect_scenes(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, AppError> {
     Ok(files)
 }
 
-fn run_one(scene_file: &Path, dir: &Path) -> Result<(), AppError> {
-    let scene = Scene::load(scene_file, &[])?;
+fn run_one(scene_file: &Path, dir: &Path, overrides: &[String]) -> Result<(), AppError> {
+    let scene = Scene::load(scene_file, overrides)?;
     if let EstimatorSpec::Spectral { points } = scene.estimator {
         crate::spectral_cmd::run(&scene, points, dir)?;
         return Ok(());
@@ -54,8 +54,9 @@ fn run_one(scene_file: &Path, dir: &Path) -> Result<(), AppError> {
     write_run(dir, &result)
 }
 
-/// Runs the scenes with `jobs` parallel jobs into `out/<scene stem>/`; returns the table rows.
-pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize) -> Result<String, AppError> {
+/// Runs the scenes with `jobs` parallel jobs into `out/<scene stem>/`, each with the
+/// `--set`-style `overrides`; returns the table rows.
+pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize, overrides: &[String]) -> Result<String, AppError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
@@ -77,7 +78,7 @@ pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize) -> Result<String, AppEr
                     Ok(false)
                 } else {
                     bar.set_message(format!("running {stem}"));
-                    run_one(f, &dir).map(|_| true).map_err(|e| e.to_string())
+                    run_one(f, &dir, overrides).map(|_| true).map_err(|e| e.to_string())
                 };
                 bar.inc(1);
                 (f.clone(), r)
@@ -89,9 +90,13 @@ pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize) -> Result<String, AppEr
 }
 
 fn field(v: &serde_json::Value, k: &str) -> String {
-    v.get(k)
-        .and_then(|x| x.as_f64())
-        .map_or("–".into(), |x| format!("{x:.4}"))
+    v.get(k).and_then(|x| x.as_f64()).map_or("–".into(), |x| {
+        if x != 0.0 && x.abs() < 0.01 {
+            format!("{x:.3e}")
+        } else {
+            format!("{x:.4}")
+        }
+    })
 }
 
 /// The study-style table from the summaries (Markdown; CSV written beside).

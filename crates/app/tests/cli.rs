@@ -18,7 +18,20 @@ fn stderr(o: &Output) -> String {
 #[test]
 fn run_default_scene_writes_summary_and_pressure() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hysfric(&["run", "--out", "res"], dir.path());
+    // The default scene slides the 40-term rubber; a coarser mesh and two periods keep the
+    // test short (the full default run is the README's main job).
+    let o = hysfric(
+        &[
+            "run",
+            "--out",
+            "res",
+            "--set",
+            "mesh.contact_size_um=1.0",
+            "--set",
+            "loading.max_periods=2",
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(dir.path().join("res/summary.json")).unwrap();
     let s: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -32,6 +45,9 @@ fn run_default_scene_writes_summary_and_pressure() {
         "steps",
         "newton_iterations",
         "wall_s",
+        "mu_force",
+        "mu_energy",
+        "energy_balance_error",
     ] {
         assert!(s.get(key).is_some(), "summary.json lacks {key}");
     }
@@ -40,7 +56,9 @@ fn run_default_scene_writes_summary_and_pressure() {
     assert!((s["mean_pressure_mpa"].as_f64().unwrap() - 1.0).abs() < 1e-6);
     let csv = std::fs::read_to_string(dir.path().join("res/contact_pressure.csv")).unwrap();
     assert!(csv.starts_with("x_um,pressure_mpa\n"));
-    assert_eq!(csv.lines().count(), 1 + 400);
+    assert_eq!(csv.lines().count(), 1 + 100);
+    let mu = s["mu_force"].as_f64().unwrap();
+    assert!(mu > 0.005 && mu < 0.05, "µ_force {mu}");
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("contact fraction"), "{out}");
 }
@@ -59,6 +77,10 @@ fn superposed_surface_and_overrides_run() {
             "mesh.contact_size_um=0.5",
             "--set",
             "loading.pressure_mpa=0.3",
+            "--set",
+            "loading.speed_mm_s=0.0",
+            "--set",
+            "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)",
         ],
         dir.path(),
     );
@@ -76,7 +98,7 @@ fn check_prints_the_model() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(
-        out.contains("DOFs") && out.contains("elements") && out.contains("sine") && out.contains("Neo-Hooke"),
+        out.contains("DOFs") && out.contains("elements") && out.contains("sine") && out.contains("40 Prony terms"),
         "{out}"
     );
 }

@@ -355,7 +355,11 @@ mod tests {
                 * (2.0 * jm * Matrix4::identity() + 2.0 * djm * (fv * cof.transpose() + cof * fv.transpose())
                     - (2.0 / 3.0) * i1 * (djm / j - jm / (j * j)) * cof * cof.transpose()
                     - (2.0 / 3.0) * jm * i1 / j * d2j);
-            Ok(IsochoricResponse::elastic(Matrix2::new(p[0], p[1], p[2], p[3]), a, self.c10 * (jm * i1 - 3.0)))
+            Ok(IsochoricResponse::elastic(
+                Matrix2::new(p[0], p[1], p[2], p[3]),
+                a,
+                self.c10 * (jm * i1 - 3.0),
+            ))
         }
         fn volumetric(&self, j: f64) -> VolumetricResponse {
             VolumetricResponse {

@@ -5,7 +5,10 @@
 //! every `layers_per_level` layers the element width doubles (2:1 transition with a hanging
 //! node at the middle of each coarse element's bottom edge), so the element count grows like
 //! `layers_per_level · (W/h)` instead of `(W/h)·(H/h)`. Once the columns can no longer be
-//! halved, layer heights grow geometrically up to `max_aspect` times the element width.
+//! halved, layer heights grow geometrically up to `max_aspect` times the element width, and
+//! beyond one cell width from the contact (where only the uniform compression is left) up to a
+//! quarter of their depth or four times that limit: a tall narrow cell (surface B:
+//! 11 µm × 500 µm) then needs about 70 layers instead of 270.
 //!
 //! Periodicity is built into the topology: the last column of elements connects to the nodes
 //! of the first column (paired lateral nodes have equal u and v by construction). Elements
@@ -188,7 +191,16 @@ fn plan_layers(s: &MeshSettings, bottom_columns: usize) -> Vec<Layer> {
         thickness = if can_halve(columns) {
             dx
         } else {
-            (thickness * s.growth).clamp(dx, s.max_aspect * dx)
+            // Within one cell width of the contact the periodic part of the field lives (it
+            // decays like e^{−2πy/W}): keep the aspect ratio. Deeper the state is a uniform
+            // compression, and layers may grow to a quarter of their depth, at most four times
+            // the aspect limit.
+            let cap = if y >= s.width {
+                (s.max_aspect * dx).max((0.25 * y).min(4.0 * s.max_aspect * dx))
+            } else {
+                s.max_aspect * dx
+            };
+            (thickness * s.growth).clamp(dx, cap)
         };
         layers.push(Layer { thickness, columns });
         y += thickness;
@@ -288,7 +300,15 @@ mod tests {
             .map(|e| (e.coords[1][0] - e.coords[0][0]) * (e.coords[3][1] - e.coords[0][1]))
             .sum();
         assert!((area - 100.0 * 500.0).abs() < 1e-6, "area {area}");
-        assert!(m.max_aspect_ratio() <= 8.0 + 1e-9);
+        assert!(m.max_aspect_ratio() <= 16.0 + 1e-9);
+        // Within one width of the contact the aspect ratio stays at its limit.
+        for e in m.elements.iter().filter(|e| e.coords[3][1] <= 100.0) {
+            let (w, h) = (e.coords[1][0] - e.coords[0][0], e.coords[3][1] - e.coords[0][1]);
+            assert!(h / w <= 4.0 + 1e-9 && w / h <= 4.0 + 1e-9);
+        }
+        // A tall narrow cell (surface B) stays small.
+        let b = CellMesh::build(&MeshSettings::new(11.11, 500.0, 0.25)).unwrap();
+        assert!(b.layers < 90, "{} layers", b.layers);
         // Element count ~ layers_per_level · W/h · 2, far below (W/h)·(H/h) = 3.2e6.
         assert!(m.elements.len() < 6000, "{} elements", m.elements.len());
         let top_y = m.nodes[m.top[0]][1];

@@ -129,7 +129,7 @@ fn dirichlet(n: usize, tau: f64) -> f64 {
     for k in 1..n.div_ceil(2) {
         sum += 2.0 * (std::f64::consts::TAU * k as f64 * tau / nf).cos();
     }
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         sum += (std::f64::consts::PI * tau).cos();
     }
     sum / nf
@@ -155,10 +155,9 @@ mod tests {
         };
         let mut u = vec![0.0; d.n_free];
         for (n, p) in m.nodes.iter().enumerate() {
-            let v = field(p[0], p[1], 0.0);
-            for c in 0..2 {
+            for (c, value) in field(p[0], p[1], 0.0).into_iter().enumerate() {
                 if let [(i, 1.0)] = d.node_dofs[n][c].as_slice() {
-                    u[*i] = v[c];
+                    u[*i] = value;
                 }
             }
         }
@@ -168,13 +167,12 @@ mod tests {
             t.translate(&m, &d, &u, shift, &mut out);
             let mut worst: f64 = 0.0;
             for (n, p) in m.nodes.iter().enumerate() {
-                let v = field(p[0], p[1], shift);
-                for c in 0..2 {
+                for (c, value) in field(p[0], p[1], shift).into_iter().enumerate() {
                     if let [(i, 1.0)] = d.node_dofs[n][c].as_slice() {
                         if Some(*i) == d.top_vertical {
                             continue; // shared, not translated
                         }
-                        worst = worst.max((out[*i] - v[c]).abs());
+                        worst = worst.max((out[*i] - value).abs());
                     }
                 }
             }

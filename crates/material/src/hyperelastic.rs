@@ -65,10 +65,7 @@ impl MooneyRivlin {
             [[0.0, 0.0, w_1j], [0.0, 0.0, w_2j], [w_1j, w_2j, w_jj]],
         );
         let s33 = 2.0 * (w_1 + w_2 * (i1 - 1.0) + 0.5 * w_j * j);
-        Ok((
-            IsochoricResponse::elastic(stress, tangent, w),
-            s33,
-        ))
+        Ok((IsochoricResponse::elastic(stress, tangent, w), s33))
     }
 }
 
