@@ -11,7 +11,7 @@ use fe_core::FrictionEstimator;
 use fe_core::LinearSolver;
 use postproc::closed_form;
 use postproc::contact_patch::summarize;
-use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator, SemiAnalytical};
+use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
 use serde::Serialize;
 use surface::SurfaceSpec;
 
@@ -344,15 +344,7 @@ impl Simulation {
             &s,
             &observe,
         )?;
-        let lv = &self.linear;
-        let f = v / period;
-        let e = lv.tensile_modulus(f, self.scene.temperature_c)?;
-        let semi = SemiAnalytical {
-            storage_mpa: e.storage,
-            tan_delta: e.tan_delta(),
-            pressure_mpa: l.pressure_mpa,
-            wavelength_um: period,
-        };
+        let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, v, period, self.scene.temperature_c)?;
         let est = |x: Option<fe_core::FrictionEstimate>| x.map_or(f64::NAN, |e| e.mu);
         let last = sr.history.samples.last().copied().unwrap_or_default();
         // The indentation's work is taken as what it left stored and dissipated: its few load
@@ -365,8 +357,8 @@ impl Simulation {
             mu_force: est(ForceEstimator.estimate(&sr.history)),
             mu_energy: est(EnergyEstimator.estimate(&sr.history)),
             mu_semi_analytical: est(semi.estimate(&sr.history)),
-            storage_at_excitation_mpa: e.storage,
-            tan_delta_at_excitation: e.tan_delta(),
+            storage_at_excitation_mpa: semi.storage_mpa,
+            tan_delta_at_excitation: semi.tan_delta,
             excitation_hz: f,
             steady: sr.steady,
             periods: sr.periods,

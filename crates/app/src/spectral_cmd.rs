@@ -101,19 +101,12 @@ pub fn solve(
             lift: surface.max_height(),
         },
     );
-    let excitation_hz = 1e3 * speed_mm_s / surface.period();
-    let e = lv.tensile_modulus(excitation_hz, t_c)?;
-    let semi = postproc::friction::SemiAnalytical {
-        storage_mpa: e.storage,
-        tan_delta: e.tan_delta(),
-        pressure_mpa: scene.loading.pressure_mpa,
-        wavelength_um: surface.period(),
-    };
+    let (excitation_hz, semi) = crate::wiring::semi_analytical(scene, lv, 1e3 * speed_mm_s, surface.period(), t_c)?;
     let summary = SpectralSummary {
         estimator: "spectral".into(),
         excitation_hz,
-        storage_at_excitation_mpa: e.storage,
-        tan_delta_at_excitation: e.tan_delta(),
+        storage_at_excitation_mpa: semi.storage_mpa,
+        tan_delta_at_excitation: semi.tan_delta,
         mu_semi_analytical: semi.mu(s.penetration_um),
         mu_spectral: sol.mu,
         contact_fraction: s.contact_fraction,

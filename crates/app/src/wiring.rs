@@ -7,6 +7,7 @@ use fe_core::model::CellParts;
 use fe_core::solvers::{FaerLdlt, FaerLu, SprsPcg};
 use fe_core::{Constitutive, LinearSolver, RoughSurface};
 use material::linear_viscoelastic::LinearViscoelastic;
+use postproc::friction::SemiAnalytical;
 
 use crate::error::AppError;
 use crate::scene::{ElementSpec, Scene, SolverSpec};
@@ -156,4 +157,27 @@ pub fn cell_parts(
         volumetric,
         top: TopCondition::SharedVertical,
     })
+}
+
+/// The semi-analytical estimator (DESIGN.md §4) with the material's E' and tan δ at the
+/// excitation `f = v/λ` of the cell period `period_um` (µm) at speed `speed_um_s` (µm/s);
+/// returns `f` (Hz) with it.
+pub fn semi_analytical(
+    scene: &Scene,
+    lv: &LinearViscoelastic,
+    speed_um_s: f64,
+    period_um: f64,
+    temperature_c: f64,
+) -> Result<(f64, SemiAnalytical), AppError> {
+    let f = speed_um_s / period_um;
+    let e = lv.tensile_modulus(f, temperature_c)?;
+    Ok((
+        f,
+        SemiAnalytical {
+            storage_mpa: e.storage,
+            tan_delta: e.tan_delta(),
+            pressure_mpa: scene.loading.pressure_mpa,
+            wavelength_um: period_um,
+        },
+    ))
 }
