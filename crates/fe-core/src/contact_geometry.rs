@@ -90,38 +90,41 @@ pub fn project(surface: &dyn RoughSurface, placement: Placement, x: f64, y: f64)
 mod tests {
     use super::*;
 
-    struct Wave;
-    impl RoughSurface for Wave {
+    /// `y = cos(2πx/λ)`: unit amplitude, wavelength λ (µm).
+    struct Cosine(f64);
+    impl RoughSurface for Cosine {
         fn describe(&self) -> String {
-            "wave".into()
+            format!("cosine λ = {}", self.0)
         }
         fn period(&self) -> f64 {
-            10.0
+            self.0
         }
         fn shortest_wavelength(&self) -> f64 {
-            10.0
+            self.0
         }
         fn height(&self, x: f64) -> f64 {
-            (std::f64::consts::TAU * x / 10.0).cos()
+            (std::f64::consts::TAU * x / self.0).cos()
         }
         fn slope(&self, x: f64) -> f64 {
-            -std::f64::consts::TAU / 10.0 * (std::f64::consts::TAU * x / 10.0).sin()
+            -std::f64::consts::TAU / self.0 * (std::f64::consts::TAU * x / self.0).sin()
         }
         fn second_derivative(&self, x: f64) -> f64 {
-            -(std::f64::consts::TAU / 10.0).powi(2) * (std::f64::consts::TAU * x / 10.0).cos()
+            -(std::f64::consts::TAU / self.0).powi(2) * (std::f64::consts::TAU * x / self.0).cos()
         }
         fn max_height(&self) -> f64 {
             1.0
         }
     }
 
+    const WAVE: Cosine = Cosine(10.0);
+
     #[test]
     fn gap_gradient_and_hessian_match_finite_differences() {
         let pl = Placement { shift: 0.7, lift: 1.0 };
         for &(x, y) in &[(0.3, -0.2), (2.0, -0.9), (4.1, -1.7), (5.5, -2.1), (-1.2, 0.1)] {
-            let p = project(&Wave, pl, x, y);
+            let p = project(&WAVE, pl, x, y);
             let eps = 1e-5;
-            let g = |dx: f64, dy: f64| project(&Wave, pl, x + dx, y + dy).gap;
+            let g = |dx: f64, dy: f64| project(&WAVE, pl, x + dx, y + dy).gap;
             let gx = (g(eps, 0.0) - g(-eps, 0.0)) / (2.0 * eps);
             let gy = (g(0.0, eps) - g(0.0, -eps)) / (2.0 * eps);
             assert!(
@@ -142,36 +145,14 @@ mod tests {
 
     #[test]
     fn gap_sign_follows_the_side_of_a_steep_profile() {
-        struct Steep;
-        impl RoughSurface for Steep {
-            fn describe(&self) -> String {
-                "steep".into()
-            }
-            fn period(&self) -> f64 {
-                11.11
-            }
-            fn shortest_wavelength(&self) -> f64 {
-                11.11
-            }
-            fn height(&self, x: f64) -> f64 {
-                (std::f64::consts::TAU * x / 11.11).cos()
-            }
-            fn slope(&self, x: f64) -> f64 {
-                -std::f64::consts::TAU / 11.11 * (std::f64::consts::TAU * x / 11.11).sin()
-            }
-            fn second_derivative(&self, x: f64) -> f64 {
-                -(std::f64::consts::TAU / 11.11).powi(2) * (std::f64::consts::TAU * x / 11.11).cos()
-            }
-            fn max_height(&self) -> f64 {
-                1.0
-            }
-        }
+        // Surface B's wavelength: slope kA = 0.57.
+        let steep = Cosine(11.11);
         let pl = Placement { shift: 0.3, lift: 1.0 };
         for i in 0..200 {
             for dy in [-0.8, -0.2, -0.01, 0.01, 0.2, 1.5, 4.0] {
                 let x = -5.555 + 11.11 * i as f64 / 200.0;
-                let y = Steep.height(x - 0.3) - 1.0 + dy;
-                let p = project(&Steep, pl, x, y);
+                let y = steep.height(x - 0.3) - 1.0 + dy;
+                let p = project(&steep, pl, x, y);
                 assert!(p.gap * dy > 0.0, "x {x}, dy {dy}: gap {}", p.gap);
                 assert!(
                     p.gap.abs() <= dy.abs() + 1e-9,
@@ -185,8 +166,8 @@ mod tests {
     fn point_on_surface_has_zero_gap() {
         let pl = Placement { shift: 0.0, lift: 1.0 };
         let x = 1.3;
-        let y = Wave.height(x) - 1.0;
-        assert!(project(&Wave, pl, x, y).gap.abs() < 1e-12);
-        assert!(project(&Wave, pl, x, y + 0.1).gap > 0.0);
+        let y = WAVE.height(x) - 1.0;
+        assert!(project(&WAVE, pl, x, y).gap.abs() < 1e-12);
+        assert!(project(&WAVE, pl, x, y + 0.1).gap > 0.0);
     }
 }

@@ -42,7 +42,7 @@ pub struct Viscoelastic {
 }
 
 /// The per-branch factors of one time step: `e^{−ξ}`, `(1 − e^{−ξ})/ξ` and the three
-/// dissipation integrals of [`Viscoelastic::isochoric`].
+/// dissipation integrals of the step update (`Viscoelastic::respond`).
 #[derive(Debug, Clone, PartialEq)]
 struct PreparedStep {
     dt: f64,
@@ -165,9 +165,7 @@ impl Viscoelastic {
     pub fn relaxation_times(&self) -> &[f64] {
         &self.times
     }
-}
 
-impl Viscoelastic {
     /// The step update; `ENERGIES` adds the stored energy and the step's dissipation.
     fn respond<const ENERGIES: bool>(
         &self,
