@@ -92,6 +92,35 @@ fn elastic_frictionless_sliding_has_no_friction() {
     assert!(s.energy_balance_error.abs() < 0.01);
 }
 
+/// Surface B's steep, short sine (λ = 11.11 µm, kA = 0.57): the slide increment is a whole
+/// number of face spacings, so the predictor (the field translated with the surface) is the
+/// exact steady state of an elastic rubber and every step converges at its first Newton
+/// iteration. (A fractional increment, 0.2 µm, interpolates the face across the contact edges:
+/// measured, it gives up after 39 cut-backs within the first 3 % of a period.)
+#[test]
+fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
+    let r = run(&[
+        "material=NeoHooke(c10_mpa: 5.0, bulk_mpa: 2000.0)".into(),
+        "surface=Sine(wavelength_um: 11.11, amplitude_um: 1.0)".into(),
+        "mesh.contact_size_um=0.5".into(),
+        "loading.pressure_mpa=1.0".into(),
+        "loading.max_periods=2".into(),
+    ]);
+    let s = sliding(&r);
+    let spacing = 11.11 / 23.0; // the mesh's face: 23 columns of ≤ 0.5 µm
+    println!(
+        "steep elastic: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, contact fraction {:.3}",
+        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, r.summary.contact_fraction
+    );
+    assert!((s.slide_increment_um / spacing - 1.0).abs() < 1e-9);
+    assert!(r.summary.contact_fraction < 0.6, "partial contact expected");
+    assert!(
+        s.sliding_newton_iterations <= s.sliding_steps + 2,
+        "one iteration per step"
+    );
+    assert!(s.mu_force.abs() < 1e-3);
+}
+
 #[test]
 fn quarter_period_phase_shift_changes_nothing() {
     let common = ["loading.pressure_mpa=0.3".to_string()];
@@ -167,4 +196,53 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
     assert_eq!(r.summary.model.solver, "faer-lu");
     assert!((s.mu_force / 0.3 - 1.0).abs() < 0.01 && (s.mu_energy / 0.3 - 1.0).abs() < 0.01);
     assert!(s.allfd > 0.0 && s.energy_balance_error.abs() < 0.01);
+}
+
+/// Coulomb interface on a curved surface: an elastic rubber in partial contact with a sine
+/// dissipates nothing in its bulk, so in steady sliding all the work goes into interface slip.
+/// A node's slip per unit slide is the arc-length factor √(1 + s'²) and its normal force has
+/// the vertical part 1/√(1 + s'²), so µ = µ_interface · Σ p L √(1 + s'²) / Σ p L / √(1 + s'²)
+/// (≈ µ_interface (1 + ⟨s'²⟩_p), 0.5 % above µ_interface here), evaluated on the final contact
+/// state. The nodes entering the contact start slipping (their stick point out of contact is the
+/// surface point under them), and the first step sticks and drags the block. A 100 µm block
+/// (the 500 µm one gives the same µ to 1e-5 but takes 9× longer to pass the stick phase).
+#[test]
+fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
+    use fe_core::RoughSurface;
+    let (lambda, amplitude, mu_interface) = (100.0, 2.0, 0.1);
+    let r = run(&[
+        "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)".into(),
+        format!("surface=Sine(wavelength_um: {lambda}, amplitude_um: {amplitude})"),
+        "loading.pressure_mpa=0.3".into(),
+        format!("contact=Penalty(interface_friction: {mu_interface})"),
+        "block.height_um=100.0".into(),
+        "loading.max_periods=3".into(),
+    ]);
+    let s = sliding(&r);
+    let surface = surface::Sine::new(lambda, amplitude).unwrap();
+    let slid = r.history.samples.last().unwrap().slide_um;
+    let (mut slip, mut normal) = (0.0, 0.0);
+    for n in &r.contact_nodes {
+        let arc = (1.0 + surface.slope(n.x_surface + slid).powi(2)).sqrt();
+        slip += n.pressure * n.tributary * arc;
+        normal += n.pressure * n.tributary / arc;
+    }
+    let expected = mu_interface * slip / normal;
+    println!(
+        "sine, µ_interface {mu_interface}: µ_force {:.5}, µ_energy {:.5}, slip work predicts {expected:.5}; ALLFD {:.4e} of W_ext {:.4e}, balance {:+.3} %, contact fraction {:.3}, {} steps, {} + {} Newton iterations",
+        s.mu_force,
+        s.mu_energy,
+        s.allfd,
+        s.external_work,
+        100.0 * s.energy_balance_error,
+        r.summary.contact_fraction,
+        s.sliding_steps,
+        s.sliding_newton_iterations,
+        s.sliding_failed_newton_iterations
+    );
+    assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
+    assert!(expected > 1.003 * mu_interface, "the slope must matter here");
+    assert!((s.mu_force / expected - 1.0).abs() < 0.002, "µ_force {}", s.mu_force);
+    assert!((s.mu_energy / expected - 1.0).abs() < 0.002, "µ_energy {}", s.mu_energy);
+    assert!(s.steady && s.energy_balance_error.abs() < 0.005);
 }

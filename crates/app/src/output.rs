@@ -110,14 +110,16 @@ pub fn human_summary(result: &RunResult) -> String {
         );
         let _ = writeln!(
             out,
-            "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps of {:.4} µm",
+            "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps of {:.4} µm, {} Newton iterations (+{} in cut-back attempts)",
             sl.external_work,
             sl.allse,
             sl.allcd,
             sl.allfd,
             100.0 * sl.energy_balance_error,
             sl.sliding_steps,
-            sl.slide_increment_um
+            sl.slide_increment_um,
+            sl.sliding_newton_iterations,
+            sl.sliding_failed_newton_iterations
         );
     }
     if let Some(w) = &s.westergaard {

@@ -6,7 +6,7 @@ use fe_core::indentation::{indent, IndentationReport, IndentationSettings};
 use fe_core::mesh::CellMesh;
 use fe_core::model::{CellModel, ContactNode};
 use fe_core::newton::LineSearch;
-use fe_core::sliding::{SlidingReport, SlidingSettings};
+use fe_core::sliding::{snapped_increment, SlidingReport, SlidingSettings};
 use fe_core::FrictionEstimator;
 use fe_core::LinearSolver;
 use postproc::closed_form;
@@ -80,8 +80,10 @@ pub struct SlidingSummary {
     pub energy_balance_error: f64,
     /// Sliding steps and Newton iterations.
     pub sliding_steps: usize,
-    /// Newton iterations while sliding.
+    /// Newton iterations of the accepted sliding steps.
     pub sliding_newton_iterations: usize,
+    /// Newton iterations spent in sliding attempts that failed and were cut back.
+    pub sliding_failed_newton_iterations: usize,
     /// Slide increment, µm.
     pub slide_increment_um: f64,
 }
@@ -315,9 +317,14 @@ impl Simulation {
         let l = &self.scene.loading;
         let v = 1e3 * l.speed_mm_s; // µm/s
         let period = self.model.surface.period();
-        let ds = l
-            .slide_increment_um
-            .unwrap_or(self.model.surface.shortest_wavelength() / 50.0);
+        // λ_min/50 by default (README: convergence study), but never below one face element;
+        // then a whole number of face elements (fe_core::sliding::snapped_increment).
+        let spacing = self.model.mesh.contact_size;
+        let ds = snapped_increment(
+            l.slide_increment_um
+                .unwrap_or((self.model.surface.shortest_wavelength() / 50.0).max(spacing)),
+            spacing,
+        );
         let s = SlidingSettings {
             speed: v,
             acceleration_time: l.acceleration_time_s.min(2.0 * period / v),
@@ -370,6 +377,7 @@ impl Simulation {
             energy_balance_error: (external - allse - allcd - allfd) / external,
             sliding_steps: sr.steps,
             sliding_newton_iterations: sr.newton_iterations,
+            sliding_failed_newton_iterations: sr.failed_newton_iterations,
             slide_increment_um: ds,
         };
         Ok((u, sr, summary))

@@ -32,6 +32,38 @@ pub struct SlidingHistory {
     pub samples: Vec<SlidingSample>,
 }
 
+impl SlidingHistory {
+    /// The samples of exactly the last whole period, if the record is that long: the first one
+    /// interpolated (linearly, every field) at one period before the last sample, so that a cut-back
+    /// step that straddles the period's start does not add its part outside the period.
+    pub fn last_period(&self) -> Option<Vec<SlidingSample>> {
+        let last = self.samples.last()?;
+        let start = last.slide_um - self.period_um;
+        let k = self.samples.iter().rposition(|s| s.slide_um <= start + 1e-9)?;
+        let (a, b) = (self.samples[k], *self.samples.get(k + 1)?);
+        let t = if b.slide_um > a.slide_um {
+            ((start - a.slide_um) / (b.slide_um - a.slide_um)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let mix = |x: f64, y: f64| x + t * (y - x);
+        let first = SlidingSample {
+            time_s: mix(a.time_s, b.time_s),
+            slide_um: mix(a.slide_um, b.slide_um),
+            force_x: mix(a.force_x, b.force_x),
+            force_y: mix(a.force_y, b.force_y),
+            stored_energy: mix(a.stored_energy, b.stored_energy),
+            viscous_dissipation: mix(a.viscous_dissipation, b.viscous_dissipation),
+            friction_work: mix(a.friction_work, b.friction_work),
+            contact_fraction: mix(a.contact_fraction, b.contact_fraction),
+            penetration_um: mix(a.penetration_um, b.penetration_um),
+        };
+        let mut window = vec![first];
+        window.extend_from_slice(&self.samples[k + 1..]);
+        Some(window)
+    }
+}
+
 /// A friction coefficient with what it rests on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionEstimate {

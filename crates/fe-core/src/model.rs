@@ -213,7 +213,9 @@ pub struct CellModel {
     /// Per face node, the augmented-Lagrange multiplier, MPa.
     pub multipliers: Vec<f64>,
     /// Per face node, the committed stick point of the Coulomb interface (x in the surface's
-    /// own frame, µm), `None` out of contact.
+    /// own frame, µm); out of contact, the surface point under the node (so that a node coming
+    /// into contact during sliding starts from the slip over its step); `None` before the
+    /// interface acts.
     pub stick_points: Vec<Option<f64>>,
     /// Interface friction work so far (ALLFD), µm²·MPa.
     pub friction_work: f64,
@@ -221,6 +223,12 @@ pub struct CellModel {
     /// tangential motion, and stick–slip chatter at the growing contact edge would only stall
     /// Newton there; sliding switches it on).
     pub friction_active: bool,
+    /// A constant out-of-balance force `f` (µm·MPa per unknown) added to the residual, with
+    /// `f·u` added to the potential: `(f, scale)` where the residual gains `scale · f`. Used to
+    /// relax a step's predictor residual in stages (a homotopy from the predictor, where
+    /// `f = −R(u_pred)` and `scale = 1` make it the solution, to the step's own problem at
+    /// `scale = 0`); `None` in every ordinary solve.
+    pub residual_offset: Option<(Vec<f64>, f64)>,
     /// Seconds spent assembling.
     pub assembly_seconds: f64,
     volumetric: Volumetric,
@@ -308,6 +316,7 @@ impl CellModel {
             stick_points: vec![None; n_face],
             friction_work: 0.0,
             friction_active: true,
+            residual_offset: None,
             assembly_seconds: 0.0,
             volumetric,
             geometry,
@@ -435,6 +444,12 @@ impl CellModel {
                 eval.potential_scale += w.abs();
             }
         }
+        if let Some((f, scale)) = &self.residual_offset {
+            for ((r, fi), ui) in residual.iter_mut().zip(f).zip(u) {
+                *r += scale * fi;
+                eval.potential += scale * fi * ui;
+            }
+        }
         if let Some(t) = self.dofs.top_vertical {
             residual[t] += self.load;
             eval.potential += self.load * u[t];
@@ -479,7 +494,10 @@ impl CellModel {
                             l * (resp.stiffness * nv[a] * nv[b] - resp.pressure * p.curvature_factor * t[a] * t[b]);
                     }
                 }
-                let mut stick = None;
+                // Out of contact, a node's stick point is the surface point under it: a node
+                // that comes into contact while the surface slides then starts from the
+                // slip over the step (as in steady sliding), not from a fresh stick.
+                let mut stick = (mu > 0.0 && et > 0.0).then_some(p.x_surface - self.placement.shift);
                 if mu > 0.0 && resp.pressure > 0.0 && et > 0.0 {
                     let xi = p.x_surface - self.placement.shift;
                     let xi0 = self.stick_points[i].unwrap_or(xi);

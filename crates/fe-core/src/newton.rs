@@ -122,11 +122,19 @@ pub fn solve(
     let force_controlled = model.dofs.top_vertical.is_some_and(|t| !prescribed.contains(&t)) && model.load != 0.0;
     let mut res = masked_norm(&r, prescribed);
     let mut inc = f64::INFINITY;
+    let mut step_length = 0.0;
     for it in 0..=settings.max_iterations {
         let done = (res <= settings.residual_tolerance
             && (inc <= settings.increment_tolerance || res <= 1e-3 * settings.residual_tolerance))
             || (inc <= 0.1 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
-        tracing::debug!(iteration = it, residual = res, increment = inc, "newton");
+        tracing::debug!(
+            iteration = it,
+            residual = res,
+            increment = inc,
+            alpha = step_length,
+            contact = eval.nodes_in_contact,
+            "newton"
+        );
         if done || (it > 0 && res == 0.0) {
             if !eval.has_energies {
                 // The iterations skipped the energies: book them at the solution.
@@ -220,6 +228,7 @@ pub fn solve(
         };
         u.copy_from_slice(&u_trial);
         std::mem::swap(&mut r, &mut r_trial);
+        step_length = alpha;
         inc = alpha * du.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         eval = trial;
         res = res_trial;

@@ -52,6 +52,8 @@ pub struct SlidingReport {
     pub steps: usize,
     /// Newton iterations.
     pub newton_iterations: usize,
+    /// Newton iterations of the attempts that failed and were cut back.
+    pub failed_newton_iterations: usize,
     /// Cut-backs.
     pub cutbacks: usize,
     /// Steady state reached (else stopped at `max_periods`).
@@ -66,6 +68,90 @@ pub struct SlidingReport {
     pub factorisation_seconds: f64,
     /// Seconds in solves.
     pub solve_seconds: f64,
+}
+
+/// The slide increment actually used for a `requested` one (µm) on a contact face of node
+/// spacing `spacing` (µm): a whole number of spacings (at least one) when `requested` is at
+/// least half a spacing, else `requested` itself.
+///
+/// Why: translating the field by whole node spacings is a re-indexing of the face nodes, so
+/// the predictor puts every contact node exactly on the moved surface. A fractional shift
+/// interpolates the face row across the contact edges, where the curvature of the deformed
+/// face jumps; the interpolant rings (surface B, λ = 11.11 µm, mesh 0.5 µm: gaps off by
+/// ±0.01 µm, alternating node by node, 15× the penalty penetration), and the penalty turns
+/// that into residuals of four times the load before the first iteration.
+pub fn snapped_increment(requested: f64, spacing: f64) -> f64 {
+    if spacing > 0.0 && requested >= 0.5 * spacing {
+        (requested / spacing).round().max(1.0) * spacing
+    } else {
+        requested
+    }
+}
+
+/// Newton on the step from the predictor `u`, directly (`stages` = 1) or through `stages`
+/// problems `R(u) − (1 − k/stages) R(u_pred) = 0`, k = 1…stages, each started from the last
+/// one's solution: the predictor's out-of-balance force is released in equal parts, like a
+/// load in load steps. On surface B (λ = 11.11 µm) the friction force building up in the
+/// acceleration shears the 500 µm block, and the face must roll over an asperity of 3 µm
+/// curvature radius by tenths of a µm per step; a single Newton solve then overshoots into the
+/// stiff penalty, where the released parts converge. Iterations and times are summed.
+pub fn solve_in_stages(
+    model: &mut CellModel,
+    solver: &mut dyn LinearSolver,
+    matrix: &mut crate::sparse::CscMatrix,
+    u: &mut [f64],
+    ns: &NewtonSettings,
+    stages: usize,
+) -> Result<newton::Converged, FeError> {
+    if stages <= 1 {
+        return newton::solve(model, solver, matrix, u, &[], ns);
+    }
+    let mut r0 = vec![0.0; u.len()];
+    model.evaluate_with(u, &mut r0, None, false)?;
+    r0.iter_mut().for_each(|r| *r = -*r);
+    let mut total = newton::Converged::default();
+    model.residual_offset = Some((r0, 1.0));
+    for k in 1..=stages {
+        let scale = 1.0 - k as f64 / stages as f64;
+        if k == stages {
+            model.residual_offset = None;
+        } else if let Some(offset) = model.residual_offset.as_mut() {
+            offset.1 = scale;
+        }
+        match newton::solve(model, solver, matrix, u, &[], ns) {
+            Ok(c) => {
+                total.iterations += c.iterations;
+                total.factorisation_seconds += c.factorisation_seconds;
+                total.solve_seconds += c.solve_seconds;
+                total.residual_norm = c.residual_norm;
+                total.evaluation = c.evaluation;
+            }
+            Err(e) => {
+                model.residual_offset = None;
+                return Err(e);
+            }
+        }
+    }
+    Ok(total)
+}
+
+/// Adds the simple shear `u_x += dx (1 − y/H)` of the block (face dragged by `dx` µm, top
+/// held) to the free unknowns `u`.
+fn add_block_drag(model: &CellModel, u: &mut [f64], dx: f64) {
+    let height = model.mesh.height;
+    for (node, dofs) in model.dofs.node_dofs.iter().enumerate() {
+        if let [(d, w)] = dofs[0].as_slice() {
+            if *w == 1.0 && Some(*d) != model.dofs.top_vertical {
+                u[*d] += dx * (1.0 - model.mesh.nodes[node][1] / height);
+            }
+        }
+    }
+}
+
+/// Whether `ds` is a whole number (≥ 1) of face node spacings.
+fn whole_spacings(ds: f64, spacing: f64) -> bool {
+    let n = (ds / spacing).round();
+    n >= 1.0 && (ds - n * spacing).abs() <= 1e-9 * spacing
 }
 
 fn mean_mu(samples: &[SlidingSample]) -> f64 {
@@ -154,9 +240,12 @@ pub fn slide(
     let mut time = start_time;
     let mut steady_slid = 0.0;
     let translation = RowTranslation::new(&model.mesh);
+    let spacing = model.mesh.contact_size;
+    let coulomb = model.contact.as_ref().is_some_and(|c| c.friction_coefficient() > 0.0);
     // The part of the last step that the translation did not predict (the drag of the stuck
     // face, the creep of the mean indentation, the approach to steady state), per µm slid.
     let mut unexplained: Option<Vec<f64>> = None;
+    let mut record_is_whole = false;
     let mut carried = vec![0.0; u.len()];
     // The current increment: halved on a failed step, doubled back (up to the setting) after
     // four steps in a row that converged at the first attempt.
@@ -170,6 +259,8 @@ pub fn slide(
             ds = ds.min(acc_distance - slid);
         }
         let mut attempts = 0;
+        // Stages the step's predictor residual is relaxed in (see `solve_in_stages`).
+        let mut stages = 1;
         loop {
             // Time to slide ds: constant speed, or from the ramp s(t) = v t²/(2 t_acc).
             let dt = if slid + ds <= acc_distance + 1e-12 && s.acceleration_time > 0.0 {
@@ -188,16 +279,42 @@ pub fn slide(
             if let Some(rate) = &unexplained {
                 translation.translate(&model.mesh, &model.dofs, rate, -ds, &mut carried);
                 trial.iter_mut().zip(&carried).for_each(|(t, c)| *t += ds * c);
+            } else if coulomb {
+                // The first step with a Coulomb interface starts from rest: the face sticks
+                // and is dragged with the surface, the block shearing under it.
+                trial.copy_from_slice(&u);
+                add_block_drag(model, &mut trial, -ds);
             }
-            match newton::solve(model, solver, &mut matrix, &mut trial, &[], &ns) {
+            match solve_in_stages(model, solver, &mut matrix, &mut trial, &ns, stages) {
                 Ok(c) => {
+                    tracing::debug!(
+                        slid = slid + ds,
+                        ds,
+                        iterations = c.iterations,
+                        attempts,
+                        stages,
+                        fx = c.evaluation.contact_force[0],
+                        contact = c.evaluation.nodes_in_contact,
+                        top = trial[top],
+                        "sliding step"
+                    );
                     report.newton_iterations += c.iterations;
                     report.factorisation_seconds += c.factorisation_seconds;
                     report.solve_seconds += c.solve_seconds;
                     let ev = c.evaluation;
                     let work = 0.5 * (sample.force_x + ev.contact_force[0]) * (-ds) + total * -(trial[top] - u[top]);
                     report.external_work += work;
-                    unexplained = Some(trial.iter().zip(&translated).map(|(a, b)| (a - b) / ds).collect());
+                    // A whole-spacing step's unexplained change is the field's evolution; a
+                    // fractional step's also holds the correction of the face row's
+                    // interpolation, which belongs to that shift only. So a fractional step
+                    // does not replace a whole step's record (but it does replace a
+                    // fractional one: on a flat Coulomb interface the first, cut-back steps
+                    // carry the drag of the stuck face that the next ones need).
+                    let whole = whole_spacings(ds, spacing);
+                    if whole || !record_is_whole {
+                        record_is_whole = whole;
+                        unexplained = Some(trial.iter().zip(&translated).map(|(a, b)| (a - b) / ds).collect());
+                    }
                     u = trial;
                     model.commit_history();
                     model.commit_contact(&u);
@@ -230,9 +347,13 @@ pub fn slide(
                     break;
                 }
                 Err(e) => {
+                    tracing::debug!(slid, ds, stages, error = %e, "sliding step failed");
+                    if let FeError::NotConverged { iterations, .. } = e {
+                        report.failed_newton_iterations += iterations;
+                    }
                     attempts += 1;
                     report.cutbacks += 1;
-                    if attempts > 6 {
+                    if attempts > 9 {
                         return Err(FeError::StepFailed {
                             procedure: "sliding".into(),
                             load_factor: slid / period,
@@ -240,7 +361,19 @@ pub fn slide(
                             last_error: e.to_string(),
                         });
                     }
-                    ds *= 0.5;
+                    // Cut back to whole spacings while there are two or more (the predictor
+                    // stays exact); a single spacing is first relaxed in 2 and 4 stages; only
+                    // then does the increment go below a spacing.
+                    let spacings = (ds / spacing).round();
+                    if whole_spacings(ds, spacing) && spacings >= 2.0 {
+                        ds = (0.5 * spacings).floor() * spacing;
+                        stages = 1;
+                    } else if whole_spacings(ds, spacing) && stages < 4 {
+                        stages *= 2;
+                    } else {
+                        ds *= 0.5;
+                        stages = 1;
+                    }
                 }
             }
         }
@@ -250,13 +383,7 @@ pub fn slide(
             next_period_end = slid + period;
         }
         if !accelerating && slid >= next_period_end - 1e-9 {
-            let start = report
-                .history
-                .samples
-                .iter()
-                .position(|x| x.slide_um >= next_period_end - period - 1e-9)
-                .unwrap_or(0);
-            let mu = mean_mu(&report.history.samples[start..]);
+            let mu = report.history.last_period().map_or(0.0, |p| mean_mu(&p));
             report.period_mu.push(mu);
             let k = report.period_mu.len();
             tracing::info!(period = k, mu, "sliding period");
@@ -275,4 +402,22 @@ pub fn slide(
     }
     report.periods = (slid - steady_slid) / period;
     Ok((u, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn increments_snap_to_whole_face_spacings() {
+        let h = 11.11 / 23.0;
+        // More than half a spacing: one spacing.
+        assert!((snapped_increment(0.3, h) - h).abs() < 1e-15);
+        assert!((snapped_increment(2.0, 0.25) - 2.0).abs() < 1e-15);
+        assert!((snapped_increment(2.1, 0.25) - 2.0).abs() < 1e-12);
+        assert!((snapped_increment(2.2, 0.25) - 2.25).abs() < 1e-12);
+        // Below half a spacing the request stands (a sub-element convergence study).
+        assert_eq!(snapped_increment(0.1, 0.25), 0.1);
+        assert!(whole_spacings(3.0 * h, h) && !whole_spacings(0.5 * h, h) && !whole_spacings(1.5 * h, h));
+    }
 }

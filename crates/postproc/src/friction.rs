@@ -7,14 +7,9 @@
 
 use fe_core::{FrictionEstimate, FrictionEstimator, SlidingHistory, SlidingSample};
 
-/// The samples of the last whole period (at least two), if the record is that long.
-pub fn last_period(h: &SlidingHistory) -> Option<&[SlidingSample]> {
-    let last = h.samples.last()?;
-    let start = h
-        .samples
-        .iter()
-        .rposition(|s| s.slide_um <= last.slide_um - h.period_um + 1e-9)?;
-    (h.samples.len() - start >= 2).then(|| &h.samples[start..])
+/// The samples of exactly the last whole period ([`SlidingHistory::last_period`]).
+pub fn last_period(h: &SlidingHistory) -> Option<Vec<SlidingSample>> {
+    h.last_period()
 }
 
 fn integral(samples: &[SlidingSample], f: impl Fn(&SlidingSample) -> f64) -> (f64, f64) {
@@ -31,7 +26,7 @@ fn integral(samples: &[SlidingSample], f: impl Fn(&SlidingSample) -> f64) -> (f6
 /// Mean of `f` over the last whole period (slide-distance weighted).
 pub fn period_mean(h: &SlidingHistory, f: impl Fn(&SlidingSample) -> f64) -> Option<f64> {
     let p = last_period(h)?;
-    let (a, d) = integral(p, f);
+    let (a, d) = integral(&p, f);
     (d > 0.0).then(|| a / d)
 }
 
@@ -59,8 +54,8 @@ pub struct ForceEstimator;
 
 fn force_mu(h: &SlidingHistory) -> Option<f64> {
     let p = last_period(h)?;
-    let (fx, _) = integral(p, |s| s.force_x);
-    let (fy, _) = integral(p, |s| s.force_y);
+    let (fx, _) = integral(&p, |s| s.force_x);
+    let (fy, _) = integral(&p, |s| s.force_y);
     (fy != 0.0).then(|| -fx / fy)
 }
 
@@ -85,7 +80,7 @@ fn energy_mu(h: &SlidingHistory) -> Option<f64> {
     let p = last_period(h)?;
     let (a, b) = (p.first()?, p.last()?);
     let d = (b.slide_um - a.slide_um).abs();
-    let (fy, _) = integral(p, |s| s.force_y);
+    let (fy, _) = integral(&p, |s| s.force_y);
     let fn_mean = fy / d.max(1e-300);
     let de = (b.stored_energy - a.stored_energy)
         + (b.viscous_dissipation - a.viscous_dissipation)
