@@ -210,39 +210,49 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
 fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
     use fe_core::RoughSurface;
     let (lambda, amplitude, mu_interface) = (100.0, 2.0, 0.1);
-    let r = run(&[
-        "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)".into(),
-        format!("surface=Sine(wavelength_um: {lambda}, amplitude_um: {amplitude})"),
-        "loading.pressure_mpa=0.3".into(),
-        format!("contact=Penalty(interface_friction: {mu_interface})"),
-        "block.height_um=100.0".into(),
-        "loading.max_periods=3".into(),
-    ]);
-    let s = sliding(&r);
-    let surface = surface::Sine::new(lambda, amplitude).unwrap();
-    let slid = r.history.samples.last().unwrap().slide_um;
-    let (mut slip, mut normal) = (0.0, 0.0);
-    for n in &r.contact_nodes {
-        let arc = (1.0 + surface.slope(n.x_surface + slid).powi(2)).sqrt();
-        slip += n.pressure * n.tributary * arc;
-        normal += n.pressure * n.tributary / arc;
+    for law in ["Penalty", "AugmentedLagrange"] {
+        let r = run(&[
+            "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)".into(),
+            format!("surface=Sine(wavelength_um: {lambda}, amplitude_um: {amplitude})"),
+            "loading.pressure_mpa=0.3".into(),
+            format!("contact={law}(interface_friction: {mu_interface})"),
+            "block.height_um=100.0".into(),
+            "loading.max_periods=3".into(),
+        ]);
+        let s = sliding(&r);
+        let surface = surface::Sine::new(lambda, amplitude).unwrap();
+        let slid = r.history.samples.last().unwrap().slide_um;
+        let (mut slip, mut normal) = (0.0, 0.0);
+        for n in &r.contact_nodes {
+            let arc = (1.0 + surface.slope(n.x_surface + slid).powi(2)).sqrt();
+            slip += n.pressure * n.tributary * arc;
+            normal += n.pressure * n.tributary / arc;
+        }
+        let expected = mu_interface * slip / normal;
+        println!(
+            "{law}, sine, µ_interface {mu_interface}: µ_force {:.5}, µ_energy {:.5}, slip work predicts {expected:.5}; ALLFD {:.4e} of W_ext {:.4e}, balance {:+.3} %, contact fraction {:.3}, {} steps, {} + {} Newton iterations",
+            s.mu_force,
+            s.mu_energy,
+            s.allfd,
+            s.external_work,
+            100.0 * s.energy_balance_error,
+            r.summary.contact_fraction,
+            s.sliding_steps,
+            s.sliding_newton_iterations,
+            s.sliding_failed_newton_iterations
+        );
+        assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
+        assert!(expected > 1.003 * mu_interface, "the slope must matter here");
+        assert!(
+            (s.mu_force / expected - 1.0).abs() < 0.002,
+            "{law}: µ_force {}",
+            s.mu_force
+        );
+        assert!(
+            (s.mu_energy / expected - 1.0).abs() < 0.002,
+            "{law}: µ_energy {}",
+            s.mu_energy
+        );
+        assert!(s.steady && s.energy_balance_error.abs() < 0.005);
     }
-    let expected = mu_interface * slip / normal;
-    println!(
-        "sine, µ_interface {mu_interface}: µ_force {:.5}, µ_energy {:.5}, slip work predicts {expected:.5}; ALLFD {:.4e} of W_ext {:.4e}, balance {:+.3} %, contact fraction {:.3}, {} steps, {} + {} Newton iterations",
-        s.mu_force,
-        s.mu_energy,
-        s.allfd,
-        s.external_work,
-        100.0 * s.energy_balance_error,
-        r.summary.contact_fraction,
-        s.sliding_steps,
-        s.sliding_newton_iterations,
-        s.sliding_failed_newton_iterations
-    );
-    assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
-    assert!(expected > 1.003 * mu_interface, "the slope must matter here");
-    assert!((s.mu_force / expected - 1.0).abs() < 0.002, "µ_force {}", s.mu_force);
-    assert!((s.mu_energy / expected - 1.0).abs() < 0.002, "µ_energy {}", s.mu_energy);
-    assert!(s.steady && s.energy_balance_error.abs() < 0.005);
 }
