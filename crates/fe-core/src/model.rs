@@ -223,8 +223,8 @@ pub struct CellModel {
     /// tangential motion, and stick–slip chatter at the growing contact edge would only stall
     /// Newton there; sliding switches it on).
     pub friction_active: bool,
-    /// A constant out-of-balance force `f` (µm·MPa per unknown) added to the residual, with
-    /// `f·u` added to the potential: `(f, scale)` where the residual gains `scale · f`. Used to
+    /// A constant out-of-balance force: `(f, scale)` adds `scale · f` (µm·MPa per unknown) to
+    /// the residual and `scale · f·u` to the potential. Used to
     /// relax a step's predictor residual in stages (a homotopy from the predictor, where
     /// `f = −R(u_pred)` and `scale = 1` make it the solution, to the step's own problem at
     /// `scale = 0`); `None` in every ordinary solve.
