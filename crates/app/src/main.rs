@@ -19,7 +19,8 @@ use material::prony_fit::FitTarget;
 #[derive(Parser)]
 #[command(name = "hysfric", version, about, long_about)]
 struct Cli {
-    /// Log progress (-v: info, -vv: every Newton iteration) to stderr.
+    /// Log progress (-v: info, -vv: every sliding step with its force, contact and top
+    /// displacement, and every Newton iteration) to stderr.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
     #[command(subcommand)]
