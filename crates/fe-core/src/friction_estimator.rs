@@ -82,3 +82,43 @@ pub trait FrictionEstimator {
     /// The estimate; `None` when the record does not allow one (e.g. shorter than one period).
     fn estimate(&self, history: &SlidingHistory) -> Option<FrictionEstimate>;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The window is exactly one period long, its first sample interpolated between the two
+    /// samples that straddle its start (steps of 0.7 µm on a 2 µm period here).
+    #[test]
+    fn last_period_is_exactly_one_period() {
+        let samples = (0..8)
+            .map(|k| {
+                let s = 0.7 * k as f64;
+                SlidingSample {
+                    slide_um: s,
+                    force_x: 3.0 * s,
+                    friction_work: s * s,
+                    ..SlidingSample::default()
+                }
+            })
+            .collect();
+        let h = SlidingHistory {
+            period_um: 2.0,
+            samples,
+        };
+        let w = h.last_period().expect("longer than a period");
+        let (first, last) = (w[0], w[w.len() - 1]);
+        assert!((last.slide_um - first.slide_um - 2.0).abs() < 1e-12);
+        assert!((first.slide_um - 2.9).abs() < 1e-12);
+        assert!(
+            (first.force_x - 8.7).abs() < 1e-12,
+            "linear fields are interpolated exactly"
+        );
+        assert_eq!(w.len(), 4, "the start sample and the three after it");
+        let short = SlidingHistory {
+            period_um: 10.0,
+            samples: h.samples.clone(),
+        };
+        assert!(short.last_period().is_none());
+    }
+}
