@@ -156,20 +156,6 @@ fn whole_spacings(ds: f64, spacing: f64) -> bool {
     n >= 1.0 && (ds - n * spacing).abs() <= 1e-9 * spacing
 }
 
-fn mean_mu(samples: &[SlidingSample]) -> f64 {
-    let (mut fx, mut fy) = (0.0, 0.0);
-    for w in samples.windows(2) {
-        let ds = (w[1].slide_um - w[0].slide_um).abs();
-        fx += 0.5 * (w[0].force_x + w[1].force_x) * ds;
-        fy += 0.5 * (w[0].force_y + w[1].force_y) * ds;
-    }
-    if fy != 0.0 {
-        -fx / fy
-    } else {
-        0.0
-    }
-}
-
 /// Measures `(contact fraction, penetration depth)` of the cell at `u`.
 pub type ContactObserver<'a> = &'a dyn Fn(&CellModel, &[f64]) -> (f64, f64);
 
@@ -385,7 +371,7 @@ pub fn slide(
             next_period_end = slid + period;
         }
         if !accelerating && slid >= next_period_end - 1e-9 {
-            let mu = report.history.last_period().map_or(0.0, |p| mean_mu(&p));
+            let mu = report.history.last_period_force_mu().unwrap_or(0.0);
             report.period_mu.push(mu);
             let k = report.period_mu.len();
             tracing::info!(period = k, mu, "sliding period");

@@ -7,11 +7,6 @@
 
 use fe_core::{FrictionEstimate, FrictionEstimator, SlidingHistory, SlidingSample};
 
-/// The samples of exactly the last whole period ([`SlidingHistory::last_period`]).
-pub fn last_period(h: &SlidingHistory) -> Option<Vec<SlidingSample>> {
-    h.last_period()
-}
-
 fn integral(samples: &[SlidingSample], f: impl Fn(&SlidingSample) -> f64) -> (f64, f64) {
     let mut acc = 0.0;
     let mut d = 0.0;
@@ -25,7 +20,7 @@ fn integral(samples: &[SlidingSample], f: impl Fn(&SlidingSample) -> f64) -> (f6
 
 /// Mean of `f` over the last whole period (slide-distance weighted).
 pub fn period_mean(h: &SlidingHistory, f: impl Fn(&SlidingSample) -> f64) -> Option<f64> {
-    let p = last_period(h)?;
+    let p = h.last_period()?;
     let (a, d) = integral(&p, f);
     (d > 0.0).then(|| a / d)
 }
@@ -52,22 +47,15 @@ fn change(h: &SlidingHistory, mu_of: impl Fn(&SlidingHistory) -> Option<f64>) ->
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ForceEstimator;
 
-fn force_mu(h: &SlidingHistory) -> Option<f64> {
-    let p = last_period(h)?;
-    let (fx, _) = integral(&p, |s| s.force_x);
-    let (fy, _) = integral(&p, |s| s.force_y);
-    (fy != 0.0).then(|| -fx / fy)
-}
-
 impl FrictionEstimator for ForceEstimator {
     fn name(&self) -> &str {
         "force"
     }
     fn estimate(&self, h: &SlidingHistory) -> Option<FrictionEstimate> {
         Some(FrictionEstimate {
-            mu: force_mu(h)?,
+            mu: h.last_period_force_mu()?,
             periods: 1.0,
-            period_to_period_change: change(h, force_mu),
+            period_to_period_change: change(h, SlidingHistory::last_period_force_mu),
         })
     }
 }
@@ -77,7 +65,7 @@ impl FrictionEstimator for ForceEstimator {
 pub struct EnergyEstimator;
 
 fn energy_mu(h: &SlidingHistory) -> Option<f64> {
-    let p = last_period(h)?;
+    let p = h.last_period()?;
     let (a, b) = (p.first()?, p.last()?);
     let d = (b.slide_um - a.slide_um).abs();
     let (fy, _) = integral(&p, |s| s.force_y);
