@@ -83,6 +83,23 @@ impl DofMap {
         })
     }
 
+    /// The unknown that is component `c` of `node` by itself (weight 1), if any: not for a
+    /// fixed component (no unknown) or a hanging node (a combination of its masters').
+    #[inline]
+    pub fn direct(&self, node: usize, c: usize) -> Option<usize> {
+        match self.node_dofs[node][c].as_slice() {
+            [(d, w)] if *w == 1.0 => Some(*d),
+            _ => None,
+        }
+    }
+
+    /// As [`DofMap::direct`], but not the top's shared vertical unknown: the unknown that
+    /// belongs to this node alone.
+    #[inline]
+    pub fn own(&self, node: usize, c: usize) -> Option<usize> {
+        self.direct(node, c).filter(|&d| Some(d) != self.top_vertical)
+    }
+
     /// Displacement component `c` of `node` from the free unknowns `u`.
     #[inline]
     pub fn value(&self, node: usize, c: usize, u: &[f64]) -> f64 {

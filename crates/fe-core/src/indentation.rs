@@ -292,10 +292,8 @@ pub fn max_penetration(model: &CellModel, u: &[f64]) -> f64 {
 fn rigid_translation(model: &CellModel, u: &mut [f64], dy: f64) {
     u.iter_mut().for_each(|v| *v = 0.0);
     for n in 0..model.mesh.nodes.len() {
-        if let [(d, w)] = model.dofs.node_dofs[n][1].as_slice() {
-            if *w == 1.0 {
-                u[*d] = dy;
-            }
+        if let Some(d) = model.dofs.direct(n, 1) {
+            u[d] = dy;
         }
     }
 }

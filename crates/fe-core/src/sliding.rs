@@ -141,11 +141,9 @@ pub fn solve_in_stages(
 /// held) to the free unknowns `u`.
 fn add_block_drag(model: &CellModel, u: &mut [f64], dx: f64) {
     let height = model.mesh.height;
-    for (node, dofs) in model.dofs.node_dofs.iter().enumerate() {
-        if let [(d, w)] = dofs[0].as_slice() {
-            if *w == 1.0 && Some(*d) != model.dofs.top_vertical {
-                u[*d] += dx * (1.0 - model.mesh.nodes[node][1] / height);
-            }
+    for (node, [_, y]) in model.mesh.nodes.iter().enumerate() {
+        if let Some(d) = model.dofs.own(node, 0) {
+            u[d] += dx * (1.0 - y / height);
         }
     }
 }

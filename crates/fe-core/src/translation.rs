@@ -112,10 +112,8 @@ impl RowTranslation {
 /// Writes the nodal displacement `v` into the node's own unknowns (not into shared ones).
 fn assign(dofs: &DofMap, node: usize, v: [f64; 2], out: &mut [f64]) {
     for (c, value) in v.into_iter().enumerate() {
-        if let [(d, w)] = dofs.node_dofs[node][c].as_slice() {
-            if *w == 1.0 && Some(*d) != dofs.top_vertical {
-                out[*d] = value;
-            }
+        if let Some(d) = dofs.own(node, c) {
+            out[d] = value;
         }
     }
 }
