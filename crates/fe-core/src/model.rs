@@ -497,9 +497,10 @@ impl CellModel {
                 // Out of contact, a node's stick point is the surface point under it: a node
                 // that comes into contact while the surface slides then starts from the
                 // slip over the step (as in steady sliding), not from a fresh stick.
-                let mut stick = (mu > 0.0 && et > 0.0).then_some(p.x_surface - self.placement.shift);
-                if mu > 0.0 && resp.pressure > 0.0 && et > 0.0 {
-                    let xi = p.x_surface - self.placement.shift;
+                let coulomb = mu > 0.0 && et > 0.0;
+                let xi = p.x_surface - self.placement.shift;
+                let mut stick = coulomb.then_some(xi);
+                if coulomb && resp.pressure > 0.0 {
                     let xi0 = self.stick_points[i].unwrap_or(xi);
                     let arc = (1.0 + self.surface.slope(xi).powi(2)).sqrt();
                     let trial = -et * (xi - xi0) * arc;

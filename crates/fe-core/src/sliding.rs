@@ -350,11 +350,11 @@ pub fn slide(
                     // Cut back to whole spacings while there are two or more (the predictor
                     // stays exact); a single spacing is first relaxed in 2 and 4 stages; only
                     // then does the increment go below a spacing.
-                    let spacings = (ds / spacing).round();
-                    if whole_spacings(ds, spacing) && spacings >= 2.0 {
+                    let (whole, spacings) = (whole_spacings(ds, spacing), (ds / spacing).round());
+                    if whole && spacings >= 2.0 {
                         ds = (0.5 * spacings).floor() * spacing;
                         stages = 1;
-                    } else if whole_spacings(ds, spacing) && stages < 4 {
+                    } else if whole && stages < 4 {
                         stages *= 2;
                     } else {
                         ds *= 0.5;
