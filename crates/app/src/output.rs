@@ -33,12 +33,12 @@ pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
     write_atomic(&dir.join("contact_pressure.csv"), &csv)?;
     if !result.history.samples.is_empty() {
         let mut h =
-            String::from("time_s,slide_um,force_x,force_y,mu,allse,allcd,allfd,contact_fraction,penetration_um\n");
+            String::from("time_s,slide_um,force_x,force_y,mu,allse,allcd,allfd,allwk,contact_fraction,penetration_um,top_displacement_um\n");
         for s in &result.history.samples {
             let mu = if s.force_y != 0.0 { -s.force_x / s.force_y } else { 0.0 };
             let _ = writeln!(
                 h,
-                "{:.8e},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.6},{:.6}",
+                "{:.8e},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.6},{:.6},{:.8e}",
                 s.time_s,
                 s.slide_um,
                 s.force_x,
@@ -47,8 +47,10 @@ pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
                 s.stored_energy,
                 s.viscous_dissipation,
                 s.friction_work,
+                s.external_work,
                 s.contact_fraction,
-                s.penetration_um
+                s.penetration_um,
+                s.top_displacement_um
             );
         }
         write_atomic(&dir.join("history.csv"), &h)?;

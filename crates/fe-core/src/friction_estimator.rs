@@ -21,6 +21,11 @@ pub struct SlidingSample {
     pub contact_fraction: f64,
     /// Penetration depth, µm.
     pub penetration_um: f64,
+    /// Cumulative external work (ALLWK): what the indentation left stored and dissipated, plus
+    /// the moving surface's and the top load's work since, µm²·MPa.
+    pub external_work: f64,
+    /// Vertical displacement of the loaded top, µm.
+    pub top_displacement_um: f64,
 }
 
 /// The record an estimator reads.
@@ -57,6 +62,8 @@ impl SlidingHistory {
             friction_work: mix(a.friction_work, b.friction_work),
             contact_fraction: mix(a.contact_fraction, b.contact_fraction),
             penetration_um: mix(a.penetration_um, b.penetration_um),
+            external_work: mix(a.external_work, b.external_work),
+            top_displacement_um: mix(a.top_displacement_um, b.top_displacement_um),
         };
         let mut window = vec![first];
         window.extend_from_slice(&self.samples[k + 1..]);

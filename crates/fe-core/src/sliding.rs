@@ -217,7 +217,10 @@ pub fn slide(
         friction_work: 0.0,
         contact_fraction: fraction0,
         penetration_um: penetration0,
+        external_work: 0.0,
+        top_displacement_um: u[top],
     };
+    sample.external_work = sample.stored_energy + sample.viscous_dissipation;
     report.history.period_um = period;
     report.history.samples.push(sample);
     // Slide distance of the acceleration: v t_acc / 2.
@@ -317,6 +320,8 @@ pub fn slide(
                         friction_work: model.friction_work,
                         contact_fraction: fraction,
                         penetration_um: penetration,
+                        external_work: sample.external_work + work,
+                        top_displacement_um: u[top],
                     };
                     report.history.samples.push(sample);
                     report.steps += 1;
