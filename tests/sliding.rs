@@ -92,22 +92,23 @@ fn elastic_frictionless_sliding_has_no_friction() {
     assert!(s.energy_balance_error.abs() < 0.01);
 }
 
-/// Surface B's steep, short sine (λ = 11.11 µm, kA = 0.57): the slide increment is a whole
-/// number of face spacings, so the predictor (the field translated with the surface) is the
-/// exact steady state of an elastic rubber and every step converges at its first Newton
-/// iteration. (A fractional increment, 0.2 µm, interpolates the face across the contact edges:
-/// measured, it gives up after 39 cut-backs within the first 3 % of a period.)
+/// Surface B's steep, short sine (λ = 11.11 µm, kA = 0.57) with a slide increment of one face
+/// spacing: the predictor (the field translated with the surface) is then the exact steady
+/// state of an elastic rubber and every step converges at its first Newton iteration. (The
+/// default increment here is half a spacing, which samples the contact's node-by-node cogging;
+/// a fractional shift interpolates the face across the contact edges and needs iterations.)
 #[test]
 fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
+    let spacing = 11.11 / 23.0; // the mesh's face: 23 columns of ≤ 0.5 µm
     let r = run(&[
         "material=NeoHooke(c10_mpa: 5.0, bulk_mpa: 2000.0)".into(),
         "surface=Sine(wavelength_um: 11.11, amplitude_um: 1.0)".into(),
         "mesh.contact_size_um=0.5".into(),
         "loading.pressure_mpa=1.0".into(),
         "loading.max_periods=2".into(),
+        format!("loading.slide_increment_um={spacing}"),
     ]);
     let s = sliding(&r);
-    let spacing = 11.11 / 23.0; // the mesh's face: 23 columns of ≤ 0.5 µm
     println!(
         "steep elastic: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, contact fraction {:.3}",
         s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, r.summary.contact_fraction

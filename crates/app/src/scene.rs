@@ -117,10 +117,11 @@ pub struct Loading {
     /// Duration of the indentation, s (default 0.2, as in the study; matters for
     /// viscoelastic rubber).
     pub indentation_time_s: f64,
-    /// Duration of the acceleration to `speed_mm_s`, s (default 0.2, as in the study), but the
-    /// acceleration never slides more than one surface period (a longer ramp only delays the
-    /// steady state, which does not depend on it).
-    pub acceleration_time_s: f64,
+    /// Duration of the linear speed ramp to `speed_mm_s`, s. Default: the study's 0.2 s, but
+    /// sliding at most one surface period (`min(0.2, 2λ/v)`); a value given is used as is
+    /// (the study's full 0.2 s lets the memory of the indentation fade before the constant
+    /// speed, see the README).
+    pub acceleration_time_s: Option<f64>,
     /// Surface displacement per step, µm (default: the shortest wavelength / 50, from the
     /// convergence study in the README).
     pub slide_increment_um: Option<f64>,
@@ -134,7 +135,7 @@ impl Default for Loading {
             pressure_mpa: 1.0,
             speed_mm_s: 0.0,
             indentation_time_s: 0.2,
-            acceleration_time_s: 0.2,
+            acceleration_time_s: None,
             slide_increment_um: None,
             max_periods: 6,
         }

@@ -317,17 +317,21 @@ impl Simulation {
         let l = &self.scene.loading;
         let v = 1e3 * l.speed_mm_s; // µm/s
         let period = self.model.surface.period();
-        // λ_min/50 by default (README: convergence study), but never below one face element;
-        // then a whole number of face elements (fe_core::sliding::snapped_increment).
+        // λ_min/50 by default (README: convergence study), then a whole number of face
+        // elements or a whole fraction of one (fe_core::sliding::snapped_increment).
         let spacing = self.model.mesh.contact_size;
         let ds = snapped_increment(
             l.slide_increment_um
-                .unwrap_or((self.model.surface.shortest_wavelength() / 50.0).max(spacing)),
+                .unwrap_or(self.model.surface.shortest_wavelength() / 50.0),
             spacing,
         );
+        // The ramp slides a whole number of increments, so that the constant-speed steps keep
+        // the surface's phase relative to the face nodes that the increment cycles through.
+        let ramp = l.acceleration_time_s.unwrap_or((2.0 * period / v).min(0.2));
+        let acceleration_time = 2.0 * (0.5 * v * ramp / ds).round() * ds / v;
         let s = SlidingSettings {
             speed: v,
-            acceleration_time: l.acceleration_time_s.min(2.0 * period / v),
+            acceleration_time,
             slide_increment: ds,
             max_periods: l.max_periods,
             min_periods: 2,

@@ -36,11 +36,12 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
             )));
         }
     }
-    let ta = scene.loading.acceleration_time_s;
-    if !(ta.is_finite() && ta >= 0.0) {
-        return Err(AppError::Invalid(format!(
-            "loading.acceleration_time_s must be zero or positive, got {ta}"
-        )));
+    if let Some(ta) = scene.loading.acceleration_time_s {
+        if !(ta.is_finite() && ta >= 0.0) {
+            return Err(AppError::Invalid(format!(
+                "loading.acceleration_time_s must be zero or positive, got {ta}"
+            )));
+        }
     }
     if v > 0.0 && scene.loading.max_periods == 0 {
         return Err(AppError::Invalid("loading.max_periods must be at least 1".into()));

@@ -73,20 +73,30 @@ pub struct SlidingReport {
 }
 
 /// The slide increment actually used for a `requested` one (µm) on a contact face of node
-/// spacing `spacing` (µm): a whole number of spacings (at least one) when `requested` is at
-/// least half a spacing, else `requested` itself.
+/// spacing `spacing` (µm): a whole number of spacings when `requested` is at least one, else
+/// the nearest whole fraction `spacing/m` of one.
 ///
-/// Why: translating the field by whole node spacings is a re-indexing of the face nodes, so
-/// the predictor puts every contact node exactly on the moved surface. A fractional shift
-/// interpolates the face row across the contact edges, where the curvature of the deformed
-/// face jumps; the interpolant rings (surface B, λ = 11.11 µm, mesh 0.5 µm: gaps off by
-/// ±0.01 µm, alternating node by node, 15× the penalty penetration), and the penalty turns
-/// that into residuals of four times the load before the first iteration.
+/// Why whole spacings: translating the field by whole node spacings is a re-indexing of the
+/// face nodes, so the predictor puts every contact node exactly on the moved surface. A
+/// fractional shift interpolates the face row across the contact edges, where the curvature
+/// of the deformed face jumps; the interpolant rings (surface B, λ = 11.11 µm, mesh 0.5 µm:
+/// gaps off by ±0.01 µm, alternating node by node, 15× the penalty penetration), and the
+/// penalty turns that into residuals of four times the load before the first iteration.
+///
+/// Why fractions below one: the node-to-surface contact force has a component that repeats
+/// with every node entering the contact ("cogging", period one spacing). Steps of whole
+/// spacings sample it at one phase only and alias it into the mean: surface B at mesh 0.5 µm
+/// (six nodes in contact) gives µ_force 0.0263 with one-spacing steps and 0.0269 with a half
+/// or a quarter (penalty factor 10; 0.0273 and 0.0274 at factor 100, README). A step of
+/// `spacing/m` cycles the surface through m phases relative to the nodes.
 pub fn snapped_increment(requested: f64, spacing: f64) -> f64 {
-    if spacing > 0.0 && requested >= 0.5 * spacing {
-        (requested / spacing).round().max(1.0) * spacing
+    if !(spacing > 0.0 && requested > 0.0) {
+        return requested;
+    }
+    if requested >= spacing {
+        (requested / spacing).round() * spacing
     } else {
-        requested
+        spacing / (spacing / requested).round()
     }
 }
 
@@ -400,15 +410,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn increments_snap_to_whole_face_spacings() {
+    fn increments_snap_to_whole_face_spacings_or_fractions() {
         let h = 11.11 / 23.0;
-        // More than half a spacing: one spacing.
-        assert!((snapped_increment(0.3, h) - h).abs() < 1e-15);
         assert!((snapped_increment(2.0, 0.25) - 2.0).abs() < 1e-15);
         assert!((snapped_increment(2.1, 0.25) - 2.0).abs() < 1e-12);
         assert!((snapped_increment(2.2, 0.25) - 2.25).abs() < 1e-12);
-        // Below half a spacing the request stands (a sub-element convergence study).
-        assert_eq!(snapped_increment(0.1, 0.25), 0.1);
+        // Below one spacing: the nearest whole fraction (B's λ/50 on a 0.5 µm mesh: h/2).
+        assert!((snapped_increment(11.11 / 50.0, h) - 0.5 * h).abs() < 1e-15);
+        assert!((snapped_increment(0.4, h) - h).abs() < 1e-15);
+        assert!((snapped_increment(0.1, 0.25) - 0.25 / 3.0).abs() < 1e-15);
         assert!(whole_spacings(3.0 * h, h) && !whole_spacings(0.5 * h, h) && !whole_spacings(1.5 * h, h));
     }
 }
