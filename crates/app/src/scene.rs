@@ -8,7 +8,7 @@
 //!     temperature_c: 25.0,
 //!     block: (height_um: 500.0),
 //!     mesh: (contact_size_um: 0.25),
-//!     contact: Penalty(factor: 100.0),
+//!     contact: Penalty(factor: 10.0),
 //!     loading: (pressure_mpa: 1.0, speed_mm_s: 0.0),
 //! )
 //! ```
@@ -43,7 +43,7 @@ pub struct Scene {
     /// The mesh.
     #[serde(default)]
     pub mesh: Mesh,
-    /// The contact law (default `Penalty(factor: 100.0)`).
+    /// The contact law (default `Penalty(factor: 10.0)`).
     #[serde(default)]
     pub contact: ContactSpec,
     /// Load and speed.

@@ -5,8 +5,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::{default_stiffness, AugmentedLagrange, ContactError, Penalty};
 
+/// The penalty factor: a node's contact spring is 10 times the rubber's plane-strain modulus
+/// at the loading frequency. Measured (README, "Contact penalty"): the A+B cell at factor 100
+/// did not finish one period in 10 minutes (Newton lifts the face off its ripple contacts and
+/// cuts back to 0.01 µm steps), at 10 it runs in 3.5 minutes; µ changes by 0 % on A, 1 % on
+/// A+B and ≤ 1.5 % on B between 10 and 100, the largest penetration is 0.4 % of the depth.
 fn default_penalty_factor() -> f64 {
-    100.0
+    10.0
 }
 fn default_al_factor() -> f64 {
     1.0
@@ -24,7 +29,7 @@ fn default_max_augmentations() -> usize {
 pub enum ContactSpec {
     /// Penalty `p = ε⟨−g⟩`.
     Penalty {
-        /// ε as a multiple of `E*/h` (default 100).
+        /// ε as a multiple of `E*/h` (default 10).
         #[serde(default = "default_penalty_factor")]
         factor: f64,
         /// ε in MPa/µm; overrides `factor`.
