@@ -13,7 +13,11 @@
 //! Energy bookkeeping with the deviator of `Q_i` (one measure throughout; exact in small strain):
 //! stored `e∞ W_iso + Σ |dev Q_i|²/(4 G_i)`, `G_i = e_i G0`; the dissipation of the step is the
 //! exact integral of `|dev Q_i(s)|²/(2 G_i τ_i)` over the step for the same linear-in-time
-//! `S_iso`, so the energy balance closes to the time-discretisation error of the load path.
+//! `S_iso`. In small strain the rate of stored plus dissipated energy is then exactly the
+//! stress power `Q_i : Ė`; at finite strain `S_iso` is not `2 G0 dev E` and the two part by
+//! a term that grows faster than the strain: measured on the A+B sliding cell (README) the
+//! whole-run balance is −3.0 % at the study's 1 MPa, −0.04 % with amplitudes and pressure
+//! scaled by ¼, and exactly closed for an elastic rubber.
 
 use fe_core::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, VolumetricResponse};
 use nalgebra::Matrix2;
