@@ -122,6 +122,62 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
     assert!(s.mu_force.abs() < 1e-3);
 }
 
+/// The same steep sine with the default increment, λ/50 = 0.22 µm, which is below one face
+/// spacing (0.483 µm) and so becomes half a spacing: every other step interpolates the face
+/// across the contact edges, and the run must still converge and find no friction.
+#[test]
+fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
+    let spacing = 11.11 / 23.0;
+    let r = run(&[
+        "material=NeoHooke(c10_mpa: 5.0, bulk_mpa: 2000.0)".into(),
+        "surface=Sine(wavelength_um: 11.11, amplitude_um: 1.0)".into(),
+        "mesh.contact_size_um=0.5".into(),
+        "loading.pressure_mpa=1.0".into(),
+        "loading.max_periods=2".into(),
+    ]);
+    let s = sliding(&r);
+    println!(
+        "steep elastic, default increment: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, balance {:.2e}",
+        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, s.energy_balance_error
+    );
+    assert!((s.slide_increment_um / (0.5 * spacing) - 1.0).abs() < 1e-9);
+    assert!(s.mu_force.abs() < 1e-3 && s.mu_energy.abs() < 1e-3);
+    assert!(s.energy_balance_error.abs() < 1e-3);
+}
+
+/// A given `acceleration_time_s` is honoured (the default ramp slides one period): the
+/// constant speed starts at s = v t_acc / 2, rounded to whole increments, and from there the
+/// surface moves at v.
+#[test]
+fn a_given_acceleration_time_is_used() {
+    let r = run(&[
+        "material=NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0)".into(),
+        "loading.acceleration_time_s=0.03".into(),
+        "loading.max_periods=2".into(),
+    ]);
+    let v = 1e4; // µm/s
+    let acc_end = 0.5 * v * 0.03; // 150 µm: a period and a half, 75 steps of 2 µm
+    let samples = &r.history.samples;
+    let k = samples
+        .iter()
+        .position(|s| (s.slide_um - acc_end).abs() < 1e-9)
+        .expect("a sample at the end of the ramp");
+    assert!(
+        (samples[k].time_s - (0.01 + 0.03)).abs() < 1e-12,
+        "the ramp ends at t_ind + t_acc"
+    );
+    let (a, b) = (samples[k], samples[k + 1]);
+    let speed = (b.slide_um - a.slide_um) / (b.time_s - a.time_s);
+    assert!((speed / v - 1.0).abs() < 1e-9, "constant speed after the ramp: {speed}");
+    // Half-way through the ramp (in time) the surface has slid a quarter of the ramp.
+    let mid = samples
+        .iter()
+        .find(|s| s.time_s >= 0.01 + 0.015 - 1e-12)
+        .expect("mid-ramp sample");
+    let expected = 0.5 * v * (mid.time_s - 0.01).powi(2) / 0.03;
+    assert!((mid.slide_um - expected).abs() < 1e-6, "s(t) = v t²/(2 t_acc)");
+}
+
 #[test]
 fn quarter_period_phase_shift_changes_nothing() {
     let common = ["loading.pressure_mpa=0.3".to_string()];
