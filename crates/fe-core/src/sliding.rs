@@ -3,11 +3,12 @@
 //! once steady (the per-period mean of µ_force changes by less than `steady_tolerance` between
 //! two periods) or after `max_periods`.
 //!
-//! Each step moves the surface by the slide increment, a whole number of face elements
-//! ([`snapped_increment`]: the predictor, the field translated with the surface,
-//! [`crate::translation`], is then exact for the face); a failed step is cut back to half as
-//! many elements, a one-element step is first retried in stages ([`solve_in_stages`]), and
-//! the increment is grown back by doubling after four clean steps. The top load stays
+//! Each step moves the surface by the slide increment, a whole number of face elements or a
+//! whole fraction of one ([`snapped_increment`]: for whole elements the predictor, the field
+//! translated with the surface, [`crate::translation`], is exact for the face; fractions
+//! sample the contact force between node positions); a failed step is cut back to half as
+//! many elements, a one-element step is first retried in stages ([`solve_in_stages`]), a
+//! fractional one halved, and the increment is grown back by doubling after four clean steps. The top load stays
 //! constant; the time step is the increment over the current speed. Recorded
 //! per step: time, slide distance, contact forces, stored energy (ALLSE: strain + contact
 //! springs), cumulative viscous dissipation (ALLCD), interface friction work (ALLFD, zero for a
