@@ -358,11 +358,9 @@ impl Simulation {
         let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, v, period, self.scene.temperature_c)?;
         let est = |x: Option<fe_core::FrictionEstimate>| x.map_or(f64::NAN, |e| e.mu);
         let last = sr.history.samples.last().copied().unwrap_or_default();
-        // The indentation's work is taken as what it left stored and dissipated: its few load
-        // increments do not resolve the stiffening contact's force–displacement path well
-        // enough for a trapezoidal work sum (that is left to the sliding phase, where the
-        // surface's work is summed over every step).
-        let external = ind.stored_energy + ind.dissipation + sr.external_work;
+        // The history's cumulative external work: the indentation's stored and dissipated
+        // energy at its end, plus the surface's and the top load's work over every step.
+        let external = last.external_work;
         let (allse, allcd, allfd) = (last.stored_energy, last.viscous_dissipation, last.friction_work);
         let summary = SlidingSummary {
             mu_force: est(ForceEstimator.estimate(&sr.history)),

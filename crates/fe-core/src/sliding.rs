@@ -63,8 +63,6 @@ pub struct SlidingReport {
     pub steady: bool,
     /// Constant-speed periods slid.
     pub periods: f64,
-    /// External work of the whole sliding phase, µm²·MPa.
-    pub external_work: f64,
     /// Per-period mean µ_force after each constant-speed period.
     pub period_mu: Vec<f64>,
     /// Seconds in factorisation and solves.
@@ -214,24 +212,27 @@ pub fn slide(
     model.dt = 0.0;
     let e0 = model.evaluate(&u, &mut r, None)?;
     let (fraction0, penetration0) = observe(model, &u);
+    let stored0 = if initial_stored > 0.0 {
+        initial_stored
+    } else {
+        e0.stored_energy + e0.contact_energy
+    };
     let mut sample = SlidingSample {
         time_s: start_time,
         slide_um: 0.0,
         force_x: e0.contact_force[0],
         force_y: e0.contact_force[1],
-        stored_energy: if initial_stored > 0.0 {
-            initial_stored
-        } else {
-            e0.stored_energy + e0.contact_energy
-        },
+        stored_energy: stored0,
         viscous_dissipation: initial_dissipation,
         friction_work: 0.0,
         contact_fraction: fraction0,
         penetration_um: penetration0,
-        external_work: 0.0,
+        // The start's external work is taken as what it holds stored and dissipated (the
+        // caller's indentation: its few load increments do not resolve the stiffening
+        // contact's force–displacement path well enough for a trapezoidal work sum).
+        external_work: stored0 + initial_dissipation,
         top_displacement_um: u[top],
     };
-    sample.external_work = sample.stored_energy + sample.viscous_dissipation;
     report.history.period_um = period;
     report.history.samples.push(sample);
     // Slide distance of the acceleration: v t_acc / 2.
@@ -303,7 +304,6 @@ pub fn slide(
                     report.solve_seconds += c.solve_seconds;
                     let ev = c.evaluation;
                     let work = 0.5 * (sample.force_x + ev.contact_force[0]) * (-ds) + total * -(trial[top] - u[top]);
-                    report.external_work += work;
                     // A whole-spacing step's unexplained change is the field's evolution; a
                     // fractional step's also holds the correction of the face row's
                     // interpolation, which belongs to that shift only. So a fractional step
