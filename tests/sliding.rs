@@ -97,17 +97,27 @@ fn elastic_frictionless_sliding_has_no_friction() {
 /// state of an elastic rubber and every step converges at its first Newton iteration. (The
 /// default increment here is half a spacing, which samples the contact's node-by-node cogging;
 /// a fractional shift interpolates the face across the contact edges and needs iterations.)
-#[test]
-fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
-    let spacing = 11.11 / 23.0; // the mesh's face: 23 columns of ≤ 0.5 µm
-    let r = run(&[
+/// The face spacing of the steep-sine cell: 23 columns of ≤ 0.5 µm over 11.11 µm.
+const STEEP_SPACING: f64 = 11.11 / 23.0;
+
+/// Elastic neo-Hooke rubber sliding two periods over surface B's sine at 1 MPa, mesh 0.5 µm,
+/// with `extra` overrides.
+fn run_steep_elastic(extra: &[String]) -> RunResult {
+    let mut overrides: Vec<String> = vec![
         "material=NeoHooke(c10_mpa: 5.0, bulk_mpa: 2000.0)".into(),
         "surface=Sine(wavelength_um: 11.11, amplitude_um: 1.0)".into(),
         "mesh.contact_size_um=0.5".into(),
         "loading.pressure_mpa=1.0".into(),
         "loading.max_periods=2".into(),
-        format!("loading.slide_increment_um={spacing}"),
-    ]);
+    ];
+    overrides.extend_from_slice(extra);
+    run(&overrides)
+}
+
+#[test]
+fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
+    let spacing = STEEP_SPACING;
+    let r = run_steep_elastic(&[format!("loading.slide_increment_um={spacing}")]);
     let s = sliding(&r);
     println!(
         "steep elastic: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, contact fraction {:.3}",
@@ -127,14 +137,8 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
 /// across the contact edges, and the run must still converge and find no friction.
 #[test]
 fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
-    let spacing = 11.11 / 23.0;
-    let r = run(&[
-        "material=NeoHooke(c10_mpa: 5.0, bulk_mpa: 2000.0)".into(),
-        "surface=Sine(wavelength_um: 11.11, amplitude_um: 1.0)".into(),
-        "mesh.contact_size_um=0.5".into(),
-        "loading.pressure_mpa=1.0".into(),
-        "loading.max_periods=2".into(),
-    ]);
+    let spacing = STEEP_SPACING;
+    let r = run_steep_elastic(&[]);
     let s = sliding(&r);
     println!(
         "steep elastic, default increment: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, balance {:.2e}",
