@@ -7,8 +7,9 @@ use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
 use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::{CellModel, CellParts};
-use fe_core::newton::{self, NewtonSettings};
+use fe_core::newton::{self, CellStep, NewtonSettings};
 use fe_core::solvers::FaerLdlt;
+use fe_core::StepLoad;
 use std::f64::consts::TAU;
 
 fn surface_amplitude(poisson: f64, volumetric: Volumetric) -> (f64, f64) {
@@ -31,7 +32,7 @@ fn surface_amplitude(poisson: f64, volumetric: Volumetric) -> (f64, f64) {
         top: TopCondition::Clamped,
     };
     let mut model = CellModel::new(parts).unwrap();
-    model.face_forces = Some(forces);
+    let mut state = model.initial_state();
     let mut u = vec![0.0; model.size()];
     let mut matrix = model.matrix();
     let settings = NewtonSettings {
@@ -39,8 +40,16 @@ fn surface_amplitude(poisson: f64, volumetric: Volumetric) -> (f64, f64) {
         increment_tolerance: 1e-12,
         ..Default::default()
     };
+    let mut system = CellStep {
+        model: &mut model,
+        state: &mut state,
+        load: StepLoad {
+            face_forces: Some(&forces),
+            ..StepLoad::default()
+        },
+    };
     let _ = newton::solve(
-        &mut model,
+        &mut system,
         &mut FaerLdlt::default(),
         &mut matrix,
         &mut u,

@@ -7,14 +7,15 @@ use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
 use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::{CellModel, CellParts};
-use fe_core::newton::NewtonSettings;
+use fe_core::newton::{CellStep, NewtonSettings};
 use fe_core::sliding::solve_in_stages;
 use fe_core::solvers::FaerLdlt;
+use fe_core::{ResidualOffset, StepLoad};
 use std::f64::consts::TAU;
 
 /// A neo-Hookean cell (λ = 20 µm, 40 µm high, clamped top) under a cosine face load large
 /// enough for a nonlinear response (surface displacement ≈ 15 % of the wavelength's scale).
-fn loaded_cell() -> CellModel {
+fn loaded_cell() -> (CellModel, Vec<[f64; 2]>) {
     let lambda = 20.0;
     let k = TAU / lambda;
     let mesh = CellMesh::build(&MeshSettings::new(lambda, 40.0, 1.0)).unwrap();
@@ -36,9 +37,15 @@ fn loaded_cell() -> CellModel {
         volumetric: Volumetric::MeanDilatation,
         top: TopCondition::Clamped,
     };
-    let mut model = CellModel::new(parts).unwrap();
-    model.face_forces = Some(forces);
-    model
+    (CellModel::new(parts).unwrap(), forces)
+}
+
+/// The face load as a step load.
+fn face_load(forces: &[[f64; 2]]) -> StepLoad<'_> {
+    StepLoad {
+        face_forces: Some(forces),
+        ..StepLoad::default()
+    }
 }
 
 fn settings() -> NewtonSettings {
@@ -51,11 +58,17 @@ fn settings() -> NewtonSettings {
 
 #[test]
 fn staged_solve_reaches_the_direct_solution() {
-    let mut model = loaded_cell();
+    let (mut model, forces) = loaded_cell();
+    let mut state = model.initial_state();
     let mut matrix = model.matrix();
     let mut direct = vec![0.0; model.size()];
+    let mut system = CellStep {
+        model: &mut model,
+        state: &mut state,
+        load: face_load(&forces),
+    };
     let d = solve_in_stages(
-        &mut model,
+        &mut system,
         &mut FaerLdlt::default(),
         &mut matrix,
         &mut direct,
@@ -66,9 +79,9 @@ fn staged_solve_reaches_the_direct_solution() {
     let peak = direct.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(peak > 1.0, "the load must deform the cell nonlinearly, peak {peak} µm");
     for stages in [2, 4] {
-        let mut staged = vec![0.0; model.size()];
+        let mut staged = vec![0.0; direct.len()];
         let s = solve_in_stages(
-            &mut model,
+            &mut system,
             &mut FaerLdlt::default(),
             &mut matrix,
             &mut staged,
@@ -88,27 +101,40 @@ fn staged_solve_reaches_the_direct_solution() {
             diff < 1e-7 * peak,
             "{stages} stages end {diff:e} µm from the direct solution"
         );
-        assert!(model.residual_offset.is_none(), "the offset must not outlive the solve");
+        assert!(system.load.offset.is_none(), "the offset must not outlive the solve");
         assert!(s.iterations >= stages, "each stage is a Newton solve");
     }
 }
 
 #[test]
 fn residual_offset_enters_the_potential_consistently() {
-    let mut model = loaded_cell();
+    let (mut model, forces) = loaded_cell();
+    let mut state = model.initial_state();
     let n = model.size();
     let offset: Vec<f64> = (0..n).map(|i| 0.01 * ((i as f64) * 0.37).sin()).collect();
-    model.residual_offset = Some((offset, 0.6));
+    let load = StepLoad {
+        offset: Some(ResidualOffset {
+            force: &offset,
+            scale: 0.6,
+        }),
+        ..face_load(&forces)
+    };
     let u: Vec<f64> = (0..n).map(|i| 0.05 * ((i as f64) * 0.11).cos()).collect();
     let dir: Vec<f64> = (0..n).map(|i| ((i as f64) * 0.73).sin()).collect();
     let mut r = vec![0.0; n];
-    let e0 = model.evaluate(&u, &mut r, None).unwrap();
+    let e0 = model.evaluate(&mut state, &load, &u, &mut r, None, true).unwrap();
     let slope: f64 = r.iter().zip(&dir).map(|(a, b)| a * b).sum();
     let h = 1e-6;
     let shifted = |s: f64| -> Vec<f64> { u.iter().zip(&dir).map(|(a, b)| a + s * b).collect() };
     let mut scratch = vec![0.0; n];
-    let pp = model.evaluate(&shifted(h), &mut scratch, None).unwrap().potential;
-    let pm = model.evaluate(&shifted(-h), &mut scratch, None).unwrap().potential;
+    let pp = model
+        .evaluate(&mut state, &load, &shifted(h), &mut scratch, None, true)
+        .unwrap()
+        .potential;
+    let pm = model
+        .evaluate(&mut state, &load, &shifted(-h), &mut scratch, None, true)
+        .unwrap()
+        .potential;
     let fd = (pp - pm) / (2.0 * h);
     println!(
         "dΠ/ds: finite difference {fd:.8e}, R·d {slope:.8e} (Π = {:.4e})",

@@ -7,8 +7,8 @@ use fe_core::mesh::CellMesh;
 use fe_core::model::{CellModel, ContactNode};
 use fe_core::newton::LineSearch;
 use fe_core::sliding::{snapped_increment, SlidingReport, SlidingSettings};
-use fe_core::FrictionEstimator;
 use fe_core::LinearSolver;
+use fe_core::{CellState, FrictionEstimator};
 use postproc::closed_form;
 use postproc::contact_patch::summarize;
 use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
@@ -237,7 +237,7 @@ impl Simulation {
             LineSearchSpec::Residual => LineSearch::Residual,
             LineSearchSpec::None => LineSearch::None,
         };
-        let (mut u, mut report) = indent(
+        let (mut state, mut report) = indent(
             &mut self.model,
             self.solver.as_mut(),
             self.scene.loading.pressure_mpa,
@@ -246,8 +246,8 @@ impl Simulation {
         let mut sliding = None;
         let mut history = fe_core::SlidingHistory::default();
         if self.scene.loading.speed_mm_s > 0.0 {
-            let (u2, sr, ss) = self.slide(u, &report, &settings)?;
-            u = u2;
+            let (s2, sr, ss) = self.slide(state, &report, &settings)?;
+            state = s2;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
             report.cutbacks += sr.cutbacks;
@@ -256,10 +256,10 @@ impl Simulation {
             history = sr.history;
             sliding = Some(ss);
         }
-        report.assembly_seconds = self.model.assembly_seconds;
-        let nodes = self.model.contact_nodes(&u);
+        report.assembly_seconds = self.model.assembly_seconds();
+        let nodes = self.model.contact_nodes(&state);
         let m = &self.model;
-        let mut contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement);
+        let mut contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
         if let Some(ss) = sliding.as_mut() {
             // Steady averages over the last period.
             contact.contact_fraction =
@@ -340,10 +340,10 @@ impl Simulation {
     /// Acceleration and steady sliding after the indentation; the estimators.
     fn slide(
         &mut self,
-        u: Vec<f64>,
+        state: CellState,
         ind: &IndentationReport,
         settings: &IndentationSettings,
-    ) -> Result<(Vec<f64>, SlidingReport, SlidingSummary), AppError> {
+    ) -> Result<(CellState, SlidingReport, SlidingSummary), AppError> {
         let l = &self.scene.loading;
         let v = 1e3 * l.speed_mm_s; // µm/s
         let period = self.model.surface.period();
@@ -369,14 +369,19 @@ impl Simulation {
             relative_tolerance: settings.relative_tolerance,
             newton: settings.newton,
         };
-        let observe = |m: &CellModel, u: &[f64]| {
-            let c = summarize(&m.contact_nodes(u), m.mesh.width, m.surface.as_ref(), m.placement);
+        let observe = |m: &CellModel, st: &CellState| {
+            let c = summarize(
+                &m.contact_nodes(st),
+                m.mesh.width,
+                m.surface.as_ref(),
+                m.placement(st.shift),
+            );
             (c.contact_fraction, c.penetration_um)
         };
-        let (u, sr) = fe_core::sliding::slide(
+        let (state, sr) = fe_core::sliding::slide(
             &mut self.model,
             self.solver.as_mut(),
-            u,
+            state,
             fe_core::sliding::SlidingStart {
                 time_s: l.indentation_time_s,
                 stored_energy: ind.stored_energy,
@@ -384,6 +389,7 @@ impl Simulation {
             },
             &s,
             &observe,
+            &ForceEstimator,
         )?;
         let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, v, period, self.scene.temperature_c)?;
         let est = |x: Option<fe_core::FrictionEstimate>| x.map_or(f64::NAN, |e| e.mu);
@@ -414,6 +420,6 @@ impl Simulation {
             // From the run's final contact summary (`Simulation::run`).
             steps_per_contact: f64::NAN,
         };
-        Ok((u, sr, summary))
+        Ok((state, sr, summary))
     }
 }

@@ -1,7 +1,7 @@
 //! Augmented Lagrange law (Uzawa): `p = ⟨λ − ε g⟩`; after each converged solve
 //! `λ ← ⟨λ − ε g⟩`; stop when `max(−g) ≤ tolerance`.
 
-use fe_core::{ContactLaw, NormalResponse};
+use fe_core::{ContactLaw, NormalResponse, TangentialResponse};
 
 use crate::error::ContactError;
 
@@ -47,6 +47,10 @@ impl ContactLaw for AugmentedLagrange {
 
     fn tangential_stiffness(&self) -> f64 {
         self.stiffness
+    }
+
+    fn tangential(&self, slip: f64, pressure: f64) -> Option<TangentialResponse> {
+        (self.friction > 0.0).then(|| crate::coulomb::return_mapping(slip, pressure, self.friction, self.stiffness))
     }
 
     fn name(&self) -> String {

@@ -1,4 +1,4 @@
-//! # contact — normal contact laws for hysfric
+//! # contact — contact laws for hysfric
 //!
 //! `ContactLaw` adapters, node-to-rigid-surface, gap `g` along the true surface normal (µm,
 //! negative = penetration), pressure in MPa:
@@ -7,10 +7,14 @@
 //! * [`AugmentedLagrange`]: `p = ⟨λ − ε g⟩` with Uzawa updates `λ ← ⟨λ − ε g⟩` between solves,
 //!   until the largest penetration meets a tolerance: the answer does not depend on ε.
 //!
+//! Both carry an optional Coulomb interface ([`coulomb::return_mapping`]: stick by a
+//! tangential penalty of the normal stiffness, slip at `|t| = µ p`).
+//!
 //! [`default_stiffness`] scales ε with the rubber's instantaneous plane-strain modulus and the
 //! contact element size, so that no user has to tune it.
 
 pub mod augmented;
+pub mod coulomb;
 pub mod error;
 pub mod penalty;
 

@@ -1,6 +1,6 @@
 //! Penalty law `p = ε ⟨−g⟩`, `−∂p/∂g = ε` in contact.
 
-use fe_core::{ContactLaw, NormalResponse};
+use fe_core::{ContactLaw, NormalResponse, TangentialResponse};
 
 use crate::error::ContactError;
 
@@ -41,6 +41,10 @@ impl ContactLaw for Penalty {
 
     fn tangential_stiffness(&self) -> f64 {
         self.stiffness
+    }
+
+    fn tangential(&self, slip: f64, pressure: f64) -> Option<TangentialResponse> {
+        (self.friction > 0.0).then(|| crate::coulomb::return_mapping(slip, pressure, self.friction, self.stiffness))
     }
 
     fn name(&self) -> String {

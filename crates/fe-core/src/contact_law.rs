@@ -1,4 +1,5 @@
-//! The `ContactLaw` port: normal pressure as a function of the signed normal gap.
+//! The `ContactLaw` port: the normal pressure as a function of the signed normal gap, and the
+//! tangential (Coulomb) traction as a function of the slip from the node's stick point.
 
 /// Normal contact response at one node.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,7 +10,22 @@ pub struct NormalResponse {
     pub stiffness: f64,
 }
 
-/// A frictionless normal contact law, node-to-rigid-surface.
+/// Tangential response of a node in contact (a return mapping of a regularised Coulomb law).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TangentialResponse {
+    /// Tangential traction on the rubber along the surface tangent `t`, MPa.
+    pub traction: f64,
+    /// `∂traction/∂g_t`, MPa/µm (`−ε_t` while sticking, 0 while slipping).
+    pub slip_stiffness: f64,
+    /// `∂traction/∂p` (0 while sticking, `±µ` while slipping).
+    pub pressure_factor: f64,
+    /// Whether the node sticks (its stick point stays); else it slips and the stick point
+    /// follows it so that `|traction| = µ p`.
+    pub sticks: bool,
+}
+
+/// A node-to-rigid-surface contact law: the normal response and, for an interface with
+/// friction, the tangential one.
 ///
 /// The gap `g` (µm) is the signed distance along the true surface normal, negative when the
 /// node penetrates the rigid surface. `multiplier` is the node's current Lagrange-multiplier
@@ -57,9 +73,16 @@ pub trait ContactLaw: Send + Sync {
     fn friction_coefficient(&self) -> f64 {
         0.0
     }
-    /// Tangential penalty stiffness of the stick state, MPa/µm (per unit length of face).
+    /// Tangential penalty stiffness of the stick state, `ε_t` MPa/µm (per unit length of face):
+    /// a stick point moved by slip `Δg_t` changes the traction by `ε_t Δg_t`.
     fn tangential_stiffness(&self) -> f64 {
         0.0
+    }
+    /// Tangential response at tangential gap `slip` (µm along the surface, from the node's
+    /// committed stick point) under contact pressure `pressure` (MPa, > 0); `None` for a
+    /// frictionless interface (the default).
+    fn tangential(&self, _slip: f64, _pressure: f64) -> Option<TangentialResponse> {
+        None
     }
     /// Upper bound on augmentation (Uzawa) loops.
     fn max_augmentations(&self) -> usize {

@@ -69,19 +69,6 @@ impl SlidingHistory {
         window.extend_from_slice(&self.samples[k + 1..]);
         Some(window)
     }
-
-    /// `µ_force = −∫F_x ds / ∫F_y ds` over exactly the last whole period (trapezoidal in the
-    /// slide distance); `None` if the record is shorter or carries no normal force.
-    pub fn last_period_force_mu(&self) -> Option<f64> {
-        let p = self.last_period()?;
-        let (mut fx, mut fy) = (0.0, 0.0);
-        for w in p.windows(2) {
-            let ds = (w[1].slide_um - w[0].slide_um).abs();
-            fx += 0.5 * (w[0].force_x + w[1].force_x) * ds;
-            fy += 0.5 * (w[0].force_y + w[1].force_y) * ds;
-        }
-        (fy != 0.0).then(|| -fx / fy)
-    }
 }
 
 /// A friction coefficient with what it rests on.

@@ -24,9 +24,66 @@
 use std::time::Instant;
 
 use crate::error::FeError;
-use crate::linear_solver::LinearSolver;
+use crate::linear_solver::{relative_residual, LinearSolver};
 use crate::model::{CellModel, Evaluation};
 use crate::sparse::CscMatrix;
+use crate::state::{CellState, StepLoad};
+
+/// A nonlinear system Newton can solve: its residual, tangent and potential at a trial point.
+pub trait NonlinearSystem {
+    /// Residual (and tangent, with the system's pattern) at `u`; `energies = false` lets the
+    /// system skip what only a converged state needs (see [`CellModel::evaluate`]).
+    fn evaluate(
+        &mut self,
+        u: &[f64],
+        residual: &mut [f64],
+        tangent: Option<&mut CscMatrix>,
+        energies: bool,
+    ) -> Result<Evaluation, FeError>;
+    /// Whether the residual is the gradient of [`Evaluation::potential`] (else an energy line
+    /// search falls back to the residual test).
+    fn has_potential(&self) -> bool;
+    /// Whether a load drives the system with the unknowns in `prescribed` held (then a trial
+    /// that loses every contact is rejected).
+    fn force_controlled(&self, prescribed: &[usize]) -> bool;
+}
+
+/// One step of the cell: the model evaluated from a committed state under the step's loads.
+pub struct CellStep<'m, 'a> {
+    /// The model.
+    pub model: &'m mut CellModel,
+    /// The committed state (its trial history is written by every evaluation).
+    pub state: &'m mut CellState,
+    /// The step's loads.
+    pub load: StepLoad<'a>,
+}
+
+impl NonlinearSystem for CellStep<'_, '_> {
+    fn evaluate(
+        &mut self,
+        u: &[f64],
+        residual: &mut [f64],
+        tangent: Option<&mut CscMatrix>,
+        energies: bool,
+    ) -> Result<Evaluation, FeError> {
+        self.model
+            .evaluate(self.state, &self.load, u, residual, tangent, energies)
+    }
+
+    fn has_potential(&self) -> bool {
+        // A Coulomb interface has no potential.
+        !(self.load.friction
+            && self
+                .model
+                .contact
+                .as_ref()
+                .is_some_and(|c| c.friction_coefficient() > 0.0))
+    }
+
+    fn force_controlled(&self, prescribed: &[usize]) -> bool {
+        self.model.dofs.top_vertical.is_some_and(|t| !prescribed.contains(&t)) && self.load.load != 0.0
+    }
+}
 
 /// Newton settings; every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,7 +152,7 @@ fn masked_norm(r: &[f64], prescribed: &[usize]) -> f64 {
 /// Solves `R(u) = 0` from the initial guess in `u` (overwritten with the solution).
 /// `prescribed` unknowns keep their value in `u` (Dirichlet).
 pub fn solve(
-    model: &mut CellModel,
+    system: &mut dyn NonlinearSystem,
     solver: &mut dyn LinearSolver,
     matrix: &mut CscMatrix,
     u: &mut [f64],
@@ -106,20 +163,15 @@ pub fn solve(
     let mut r = vec![0.0; n];
     let mut r_trial = vec![0.0; n];
     let mut du = vec![0.0; n];
-    let mut rhs = vec![0.0; n];
     let mut u_trial = vec![0.0; n];
     let mut stats = Converged::default();
-    // With a Coulomb interface the problem has no potential: no energy line search.
+    // Without a potential (a Coulomb interface) there is no energy line search.
     let line_search = match settings.line_search {
-        LineSearch::Energy
-            if model.friction_active && model.contact.as_ref().is_some_and(|c| c.friction_coefficient() > 0.0) =>
-        {
-            LineSearch::Residual
-        }
+        LineSearch::Energy if !system.has_potential() => LineSearch::Residual,
         other => other,
     };
-    let mut eval = model.evaluate_with(u, &mut r, Some(matrix), false)?;
-    let force_controlled = model.dofs.top_vertical.is_some_and(|t| !prescribed.contains(&t)) && model.load != 0.0;
+    let mut eval = system.evaluate(u, &mut r, Some(matrix), false)?;
+    let force_controlled = system.force_controlled(prescribed);
     let mut res = masked_norm(&r, prescribed);
     let mut inc = f64::INFINITY;
     let mut step_length = 0.0;
@@ -138,7 +190,7 @@ pub fn solve(
         if done || (it > 0 && res == 0.0) {
             if !eval.has_energies {
                 // The iterations skipped the energies: book them at the solution.
-                eval = model.evaluate(u, &mut r_trial, None)?;
+                eval = system.evaluate(u, &mut r_trial, None, true)?;
             }
             stats.iterations = it;
             stats.residual_norm = res;
@@ -148,83 +200,22 @@ pub fn solve(
         if it == settings.max_iterations {
             break;
         }
-        for &p in prescribed {
-            matrix.constrain(p);
-        }
-        for i in 0..n {
-            rhs[i] = -r[i];
-        }
-        for &p in prescribed {
-            rhs[p] = 0.0;
-        }
-        let t0 = Instant::now();
-        solver.factorize(matrix)?;
-        let t1 = Instant::now();
-        solver.solve(&rhs, &mut du)?;
-        stats.factorisation_seconds += (t1 - t0).as_secs_f64();
-        stats.solve_seconds += t1.elapsed().as_secs_f64();
-        if tracing::enabled!(tracing::Level::DEBUG) {
-            let lin = crate::solvers::relative_residual(matrix, &rhs, &du);
-            let slope: f64 = r.iter().zip(&du).map(|(a, b)| a * b).sum();
-            tracing::debug!(linear_residual = lin, slope, "newton direction");
-        }
-        // Backtracking line search (see the module docs). Each trial is assembled with its
-        // tangent, so the accepted one needs no second assembly.
-        let slope: f64 = r.iter().zip(&du).map(|(a, b)| a * b).sum();
-        let mut alpha = 1.0;
-        let mut best: Option<(f64, f64)> = None;
-        let mut accepted = None;
-        for ls in 0..=settings.max_line_search {
-            for i in 0..n {
-                u_trial[i] = u[i] + alpha * du[i];
-            }
-            if let Ok(trial) = model.evaluate_with(&u_trial, &mut r_trial, Some(matrix), false) {
-                let res_trial = masked_norm(&r_trial, prescribed);
-                // Under a top load a state without contact is never nearer the solution, and
-                // its tangent is singular in the cell's vertical motion: halve the step.
-                let contact_lost = force_controlled && eval.nodes_in_contact > 0 && trial.nodes_in_contact == 0;
-                if res_trial.is_finite() && !contact_lost {
-                    if best.is_none_or(|(_, b)| res_trial < b) {
-                        best = Some((alpha, res_trial));
-                    }
-                    let noise = 1e-11 * (eval.potential_scale + trial.potential_scale);
-                    let accept = match line_search {
-                        LineSearch::None => true,
-                        LineSearch::Residual => {
-                            res_trial <= (1.0 - 0.25 * alpha) * res || res_trial <= settings.residual_tolerance
-                        }
-                        LineSearch::Energy => {
-                            trial.potential <= eval.potential + 1e-4 * alpha * slope.min(0.0) + noise
-                                || res_trial <= settings.residual_tolerance
-                        }
-                    };
-                    if accept {
-                        accepted = Some((alpha, trial, res_trial));
-                        break;
-                    }
-                }
-            }
-            if ls < settings.max_line_search {
-                alpha *= 0.5;
-            }
-        }
-        let (alpha, trial, res_trial) = match accepted {
-            Some(a) => a,
-            None => {
-                // No trial passed: take the one with the smallest residual.
-                let Some((alpha, _)) = best else {
-                    return Err(FeError::NotConverged {
-                        iterations: it + 1,
-                        residual_norm: res,
-                        increment_norm: inc,
-                    });
-                };
-                for i in 0..n {
-                    u_trial[i] = u[i] + alpha * du[i];
-                }
-                let trial = model.evaluate_with(&u_trial, &mut r_trial, Some(matrix), false)?;
-                (alpha, trial, masked_norm(&r_trial, prescribed))
-            }
+        direction(solver, matrix, &r, prescribed, &mut du, &mut stats)?;
+        let search = LineSearchRun {
+            kind: line_search,
+            settings,
+            prescribed,
+            force_controlled,
+            start: &eval,
+            residual_norm: res,
+        };
+        let Some((alpha, trial, res_trial)) = search.run(system, matrix, u, &du, &r, &mut u_trial, &mut r_trial)?
+        else {
+            return Err(FeError::NotConverged {
+                iterations: it + 1,
+                residual_norm: res,
+                increment_norm: inc,
+            });
         };
         u.copy_from_slice(&u_trial);
         std::mem::swap(&mut r, &mut r_trial);
@@ -238,4 +229,108 @@ pub fn solve(
         residual_norm: res,
         increment_norm: inc,
     })
+}
+
+/// The Newton direction `K du = −R` (prescribed unknowns held), timed into `stats`.
+fn direction(
+    solver: &mut dyn LinearSolver,
+    matrix: &mut CscMatrix,
+    r: &[f64],
+    prescribed: &[usize],
+    du: &mut [f64],
+    stats: &mut Converged,
+) -> Result<(), FeError> {
+    for &p in prescribed {
+        matrix.constrain(p);
+    }
+    let mut rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+    for &p in prescribed {
+        rhs[p] = 0.0;
+    }
+    let t0 = Instant::now();
+    solver.factorize(matrix)?;
+    let t1 = Instant::now();
+    solver.solve(&rhs, du)?;
+    stats.factorisation_seconds += (t1 - t0).as_secs_f64();
+    stats.solve_seconds += t1.elapsed().as_secs_f64();
+    if tracing::enabled!(tracing::Level::DEBUG) {
+        let lin = relative_residual(matrix, &rhs, du);
+        let slope: f64 = r.iter().zip(du.iter()).map(|(a, b)| a * b).sum();
+        tracing::debug!(linear_residual = lin, slope, "newton direction");
+    }
+    Ok(())
+}
+
+/// One backtracking line search from the iterate whose evaluation is `start`.
+struct LineSearchRun<'a> {
+    kind: LineSearch,
+    settings: &'a NewtonSettings,
+    prescribed: &'a [usize],
+    force_controlled: bool,
+    start: &'a Evaluation,
+    residual_norm: f64,
+}
+
+impl LineSearchRun<'_> {
+    /// Halves the step along `du` from `u` until a trial passes (see the module docs); each
+    /// trial is assembled with its tangent into `matrix`, so the accepted one needs no second
+    /// assembly. Without a passing trial, the one with the smallest residual is taken; `None`
+    /// when no trial could be evaluated at all. Leaves the accepted trial in `u_trial` and its
+    /// residual in `r_trial`.
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &self,
+        system: &mut dyn NonlinearSystem,
+        matrix: &mut CscMatrix,
+        u: &[f64],
+        du: &[f64],
+        r: &[f64],
+        u_trial: &mut [f64],
+        r_trial: &mut [f64],
+    ) -> Result<Option<(f64, Evaluation, f64)>, FeError> {
+        let (settings, res, eval) = (self.settings, self.residual_norm, self.start);
+        let slope: f64 = r.iter().zip(du).map(|(a, b)| a * b).sum();
+        let mut alpha = 1.0;
+        let mut best: Option<(f64, f64)> = None;
+        for ls in 0..=settings.max_line_search {
+            for i in 0..u.len() {
+                u_trial[i] = u[i] + alpha * du[i];
+            }
+            if let Ok(trial) = system.evaluate(u_trial, r_trial, Some(matrix), false) {
+                let res_trial = masked_norm(r_trial, self.prescribed);
+                // Under a top load a state without contact is never nearer the solution, and
+                // its tangent is singular in the cell's vertical motion: halve the step.
+                let contact_lost = self.force_controlled && eval.nodes_in_contact > 0 && trial.nodes_in_contact == 0;
+                if res_trial.is_finite() && !contact_lost {
+                    if best.is_none_or(|(_, b)| res_trial < b) {
+                        best = Some((alpha, res_trial));
+                    }
+                    let noise = 1e-11 * (eval.potential_scale + trial.potential_scale);
+                    let accept = match self.kind {
+                        LineSearch::None => true,
+                        LineSearch::Residual => {
+                            res_trial <= (1.0 - 0.25 * alpha) * res || res_trial <= settings.residual_tolerance
+                        }
+                        LineSearch::Energy => {
+                            trial.potential <= eval.potential + 1e-4 * alpha * slope.min(0.0) + noise
+                                || res_trial <= settings.residual_tolerance
+                        }
+                    };
+                    if accept {
+                        return Ok(Some((alpha, trial, res_trial)));
+                    }
+                }
+            }
+            if ls < settings.max_line_search {
+                alpha *= 0.5;
+            }
+        }
+        // No trial passed: take the one with the smallest residual.
+        let Some((alpha, _)) = best else { return Ok(None) };
+        for i in 0..u.len() {
+            u_trial[i] = u[i] + alpha * du[i];
+        }
+        let trial = system.evaluate(u_trial, r_trial, Some(matrix), false)?;
+        Ok(Some((alpha, trial, masked_norm(r_trial, self.prescribed))))
+    }
 }

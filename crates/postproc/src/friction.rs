@@ -25,6 +25,15 @@ pub fn period_mean(h: &SlidingHistory, f: impl Fn(&SlidingSample) -> f64) -> Opt
     (d > 0.0).then(|| a / d)
 }
 
+/// `µ_force = −∫F_x ds / ∫F_y ds` over exactly the last whole period (trapezoidal in the
+/// slide distance); `None` if the record is shorter or carries no normal force.
+fn force_mu(h: &SlidingHistory) -> Option<f64> {
+    let p = h.last_period()?;
+    let (fx, _) = integral(&p, |s| s.force_x);
+    let (fy, _) = integral(&p, |s| s.force_y);
+    (fy != 0.0).then(|| -fx / fy)
+}
+
 fn change(h: &SlidingHistory, mu_of: impl Fn(&SlidingHistory) -> Option<f64>) -> f64 {
     // µ of the period before the last, from the record truncated by one period.
     let Some(last) = h.samples.last() else { return f64::NAN };
@@ -53,9 +62,9 @@ impl FrictionEstimator for ForceEstimator {
     }
     fn estimate(&self, h: &SlidingHistory) -> Option<FrictionEstimate> {
         Some(FrictionEstimate {
-            mu: h.last_period_force_mu()?,
+            mu: force_mu(h)?,
             periods: 1.0,
-            period_to_period_change: change(h, SlidingHistory::last_period_force_mu),
+            period_to_period_change: change(h, force_mu),
         })
     }
 }

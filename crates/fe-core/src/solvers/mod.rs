@@ -1,34 +1,31 @@
-//! `LinearSolver` adapters: faer's supernodal sparse LDLᵀ (direct, the default) and a
-//! Jacobi-preconditioned conjugate-gradient solver on sprs matrices (iterative).
+//! `LinearSolver` adapters, each behind its cargo feature (`faer`, `sprs`; both on by
+//! default): faer's supernodal sparse LDLᵀ (direct, the default) and LU (non-symmetric
+//! tangents), and a Jacobi-preconditioned conjugate-gradient solver on sprs matrices
+//! (iterative). Only the app's wiring names one.
 
+#[cfg(feature = "faer")]
 mod faer_ldlt;
+#[cfg(feature = "faer")]
 mod faer_lu;
+#[cfg(feature = "sprs")]
 mod sprs_pcg;
 
+#[cfg(feature = "faer")]
 pub use faer_ldlt::FaerLdlt;
+#[cfg(feature = "faer")]
 pub use faer_lu::FaerLu;
+#[cfg(feature = "sprs")]
 pub use sprs_pcg::SprsPcg;
 
-use crate::sparse::CscMatrix;
-
-/// Relative residual ‖b − A x‖ / ‖b‖.
-pub fn relative_residual(a: &CscMatrix, b: &[f64], x: &[f64]) -> f64 {
-    let mut ax = vec![0.0; a.n];
-    a.mul_vec(x, &mut ax);
-    let num: f64 = ax.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum();
-    let den: f64 = b.iter().map(|q| q * q).sum();
-    if den > 0.0 {
-        (num / den).sqrt()
-    } else {
-        num.sqrt()
-    }
-}
+pub use crate::linear_solver::relative_residual;
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::linear_solver::LinearSolver;
+    use crate::sparse::CscMatrix;
 
+    #[allow(dead_code)]
     /// 1D Laplacian with a Dirichlet-like diagonal shift: SPD, tridiagonal.
     fn laplacian(n: usize, shift: f64) -> CscMatrix {
         let mut pairs = Vec::new();
@@ -53,6 +50,7 @@ mod tests {
         a
     }
 
+    #[allow(dead_code)]
     fn check_solver(solver: &mut dyn LinearSolver, tol: f64) {
         let n = 200;
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).sin()).collect();
@@ -66,11 +64,13 @@ mod tests {
         }
     }
 
+    #[cfg(feature = "faer")]
     #[test]
     fn faer_ldlt_works() {
         check_solver(&mut FaerLdlt::default(), 1e-12);
     }
 
+    #[cfg(feature = "faer")]
     #[test]
     fn faer_lu_works() {
         check_solver(&mut FaerLu::default(), 1e-12);
@@ -86,11 +86,13 @@ mod tests {
         assert!(relative_residual(&a, &b, &x) < 1e-12);
     }
 
+    #[cfg(feature = "sprs")]
     #[test]
     fn sprs_pcg_works() {
         check_solver(&mut SprsPcg::new(1e-10, 10_000), 1e-9);
     }
 
+    #[cfg(all(feature = "faer", feature = "sprs"))]
     #[test]
     fn solvers_handle_errors() {
         let mut s = FaerLdlt::default();

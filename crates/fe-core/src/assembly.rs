@@ -1,0 +1,72 @@
+//! Global assembly of the element kernels: every element's residual and tangent at the trial
+//! displacements, computed in parallel and scattered in element order (so that the sums, and
+//! the results, do not depend on the thread count).
+
+use rayon::prelude::*;
+
+use crate::element::{q4_element_with, ElementOutput, Request};
+use crate::error::FeError;
+use crate::model::{CellModel, Evaluation};
+use crate::sparse::CscMatrix;
+use crate::state::CellState;
+
+impl CellModel {
+    /// Adds every element's residual (and tangent) at `u` after a time step `dt` (s) from the
+    /// committed history of `state` into `residual` (`tangent`), writing the trial history;
+    /// returns the elements' energies and potential.
+    pub(crate) fn assemble_elements(
+        &self,
+        state: &mut CellState,
+        dt: f64,
+        u: &[f64],
+        residual: &mut [f64],
+        mut tangent: Option<&mut CscMatrix>,
+        energies: bool,
+    ) -> Result<Evaluation, FeError> {
+        let request = Request {
+            tangent: tangent.is_some(),
+            energies,
+        };
+        let slot = state.history_slot;
+        let hl = self.history_len;
+        let (law, vol) = (self.law.as_ref(), self.volumetric);
+        let outputs: Vec<Result<ElementOutput, FeError>> = self
+            .geometry
+            .par_iter()
+            .zip(self.element_scatter.par_iter())
+            .zip(state.history_committed.par_chunks(slot))
+            .zip(state.history_trial.par_chunks_mut(slot))
+            .enumerate()
+            .map(|(e, (((el, sc), h_old), h_new))| {
+                let mut ul = [0.0; 8];
+                sc.gather(u, &mut ul);
+                q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], request).map_err(
+                    |(point, source)| FeError::Constitutive {
+                        element: e,
+                        point,
+                        source,
+                    },
+                )
+            })
+            .collect();
+        let mut eval = Evaluation {
+            has_energies: energies || self.history_len == 0,
+            ..Evaluation::default()
+        };
+        for (out, sc) in outputs.into_iter().zip(&self.element_scatter) {
+            let out = out?;
+            eval.stored_energy += out.stored_energy;
+            eval.potential += out.potential;
+            eval.potential_scale += out.potential.abs();
+            eval.dissipation += out.dissipation;
+            let k = out.tangent.transpose(); // column-major storage → row-major slice
+            sc.add(
+                out.residual.as_slice(),
+                Some(k.as_slice()),
+                residual,
+                tangent.as_deref_mut(),
+            );
+        }
+        Ok(eval)
+    }
+}

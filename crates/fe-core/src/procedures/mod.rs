@@ -1,0 +1,15 @@
+//! Procedures: named sequences of steps that drive a [`crate::model::CellModel`] through a
+//! load history, each owning its [`crate::state::CellState`] and passing every step's loads
+//! ([`crate::state::StepLoad`]) to the model.
+//!
+//! * [`indentation`]: press the cell onto the surface to the mean pressure (direct attempt,
+//!   contact search, load stepping, augmentation).
+//! * [`sliding`]: the transient slide after the indentation (acceleration, constant-speed
+//!   periods until steady), with its [`increment`] control, [`predictor`] and [`staged`]
+//!   solves.
+
+pub mod increment;
+pub mod indentation;
+pub(crate) mod predictor;
+pub mod sliding;
+pub mod staged;

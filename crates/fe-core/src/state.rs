@@ -1,0 +1,78 @@
+//! What a cell carries from one step to the next ([`CellState`]) and what a step imposes on
+//! it ([`StepLoad`]).
+//!
+//! A [`crate::model::CellModel`] holds only what does not change during a run (mesh, unknowns,
+//! laws, surface, sparsity pattern); procedures own the state and pass each step's loads to
+//! the model's evaluation, so that two procedures can drive one model without touching its
+//! fields.
+
+/// The committed state of the cell and the trial history of the last evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellState {
+    /// Free unknowns of the committed configuration, µm.
+    pub u: Vec<f64>,
+    /// Horizontal position of the rigid surface at the committed configuration, µm
+    /// (`y = s(x − shift) − lift`; sliding moves it to −slid).
+    pub shift: f64,
+    /// Total downward load on the top at the committed configuration, µm·MPa.
+    pub load: f64,
+    /// Per face node, the augmented-Lagrange multiplier, MPa.
+    pub multipliers: Vec<f64>,
+    /// Per face node, the committed stick point of the Coulomb interface (x in the surface's
+    /// own frame, µm); out of contact, the surface point under the node (so that a node coming
+    /// into contact during sliding starts from the slip over its step); `None` before the
+    /// interface acts.
+    pub stick_points: Vec<Option<f64>>,
+    /// Interface friction work so far (ALLFD), µm²·MPa.
+    pub friction_work: f64,
+    /// Values per element of the branch history (4 integration points × the law's length).
+    pub(crate) history_slot: usize,
+    /// History of the committed configuration, `history_slot` values per element.
+    pub(crate) history_committed: Vec<f64>,
+    /// History written by the last evaluation (the trial of the current step).
+    pub(crate) history_trial: Vec<f64>,
+}
+
+impl CellState {
+    /// The committed branch history, `4 × history_len` values per element.
+    pub fn history(&self) -> &[f64] {
+        &self.history_committed
+    }
+
+    /// Accepts the trial history of the last evaluation as converged.
+    pub(crate) fn commit_history(&mut self) {
+        self.history_committed.copy_from_slice(&self.history_trial);
+    }
+}
+
+/// A constant out-of-balance force `scale · force` (µm·MPa per unknown) added to the residual,
+/// with `scale · force·u` added to the potential: the homotopy of a staged solve (see
+/// [`crate::procedures::staged::solve_in_stages`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResidualOffset<'a> {
+    /// The force, one value per unknown.
+    pub force: &'a [f64],
+    /// Its scale.
+    pub scale: f64,
+}
+
+/// What one step imposes on the cell: its time step, the surface position, the top load and
+/// any extra forces.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepLoad<'a> {
+    /// Time step of the increment, s (0: an instantaneous response).
+    pub dt: f64,
+    /// Horizontal position of the rigid surface, µm.
+    pub shift: f64,
+    /// Total downward load on the shared top unknown, µm·MPa (N/m).
+    pub load: f64,
+    /// Whether the Coulomb interface acts (the indentation runs frictionless: it imposes no
+    /// tangential motion, and stick–slip chatter at the growing contact edge would only stall
+    /// Newton there; sliding switches it on).
+    pub friction: bool,
+    /// Nodal forces on the contact face (µm·MPa), aligned with the mesh's `bottom` nodes (a
+    /// test load).
+    pub face_forces: Option<&'a [[f64; 2]]>,
+    /// A constant out-of-balance force (staged solves); `None` in every ordinary solve.
+    pub offset: Option<ResidualOffset<'a>>,
+}

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs every shipped scene at preview resolution (mesh 1 µm), and A_25C_joint40 and
+# B_25C_joint40 at their own resolution, with the given hysfric binary, one summary per scene
+# in OUT/. Compare two such directories with scripts/compare-summaries.py.
+#
+#   scripts/regress-scenes.sh target/release/hysfric out/regress-before
+set -euo pipefail
+bin=$(realpath "$1")
+out=$2
+cd "$(dirname "$0")/.."
+mkdir -p "$out"
+run() { # name scene [--set …]
+    local name=$1 scene=$2
+    shift 2
+    if "$bin" run "$scene" --out "$out/$name" "$@" >"$out/$name.log" 2>&1; then
+        echo "ok   $name"
+    else
+        echo "FAIL $name (rc $?)"
+    fi
+}
+run default scenes/default.ron --set mesh.contact_size_um=1.0
+run westergaard scenes/verification/westergaard.ron
+for scene in scenes/paper/*.ron; do
+    run "preview_$(basename "$scene" .ron)" "$scene" --set mesh.contact_size_um=1.0
+done
+run full_A_25C_joint40 scenes/paper/A_25C_joint40.ron
+run full_B_25C_joint40 scenes/paper/B_25C_joint40.ron
