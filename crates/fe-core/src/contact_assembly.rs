@@ -7,7 +7,9 @@
 //! Hessian ([`crate::contact_geometry`]). Coulomb interface: the tangential gap
 //! `g_t = (ξ − ξ0)√(1 + s'²)` along the surface from the committed stick point ξ0 (surface
 //! frame) gives the law's traction `t_T` (force `t_T L t`), with tangent
-//! `−L t ⊗ (∂t_T/∂g_t t − ∂t_T/∂p k n)`; a slipping node's stick point follows it so that
+//! `−L t ⊗ (∂t_T/∂g_t c t − ∂t_T/∂p k n) + L t_T κ_g n ⊗ t`, where
+//! `c = (1 + (ξ − ξ0) s's''/(1 + s'²))/(1 − κ g)` carries the motion of the closest point
+//! and the last term the turning of `t`; a slipping node's stick point follows it so that
 //! `|t_T| = µ p`.
 
 use crate::contact_geometry::project;
@@ -78,12 +80,19 @@ impl CellModel {
                 let mut stick = coulomb.then_some(xi);
                 if coulomb && resp.pressure > 0.0 {
                     let xi0 = state.stick_points[i].unwrap_or(xi);
-                    let arc = (1.0 + self.surface.slope(xi).powi(2)).sqrt();
+                    let (s1, s2) = (self.surface.slope(xi), self.surface.second_derivative(xi));
+                    let arc = (1.0 + s1 * s1).sqrt();
                     if let Some(r) = law.tangential((xi - xi0) * arc, resp.pressure) {
+                        // ∂g_t/∂x = c t: the closest point moves by dξ = t·dx/(N(1 − κg)),
+                        // and g_t = (ξ − ξ0) N(ξ) with N = √(1 + s'²), N' = s' s''/N.
+                        let kappa = s2 / arc.powi(3);
+                        let c = (1.0 + (xi - xi0) * s1 * s2 / (arc * arc)) / (1.0 - kappa * p.gap);
                         for a in 0..2 {
                             for b in 0..2 {
-                                k[2 * a + b] += l * (-r.slip_stiffness) * t[a] * t[b]
-                                    + l * r.pressure_factor * resp.stiffness * t[a] * nv[b];
+                                // −L t ⊗ ∂t_T/∂x − L t_T ∂t/∂x, with ∂t/∂x = −κ_g n ⊗ t.
+                                k[2 * a + b] += l * (-r.slip_stiffness) * c * t[a] * t[b]
+                                    + l * r.pressure_factor * resp.stiffness * t[a] * nv[b]
+                                    + l * r.traction * p.curvature_factor * nv[a] * t[b];
                             }
                         }
                         stick = Some(if r.sticks { xi0 } else { xi + r.traction / (et * arc) });
