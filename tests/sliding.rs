@@ -2,7 +2,7 @@
 //! balance, force vs energy friction, elastic sliding without friction, periodicity, and the
 //! spectral estimator against the FE.
 
-use hysfric::simulation::{RunResult, SlidingSummary};
+use hysfric::output::{RunResult, SlidingSummary};
 use hysfric::{Scene, Simulation};
 use material::spec::MaterialSpec;
 use nalgebra::Complex;

@@ -1,7 +1,7 @@
 //! Helpers shared by the verification tests.
 #![allow(dead_code)]
 
-use hysfric::simulation::RunResult;
+use hysfric::output::RunResult;
 use hysfric::{Scene, Simulation};
 use postproc::closed_form::{westergaard_full_contact_pressure, westergaard_half_width, westergaard_pressure};
 

@@ -1,7 +1,7 @@
 //! # hysfric (app) — the one place that wires a scene into concrete adapters
 //!
 //! `Scene` (RON) → [`wiring`] (material, contact law, surface, solver adapters) →
-//! [`simulation::Simulation`] (mesh, indentation) → [`output`] (`summary.json`,
+//! [`simulation::Simulation`] (mesh, indentation, sliding) → [`output`] (the summary types, `summary.json`,
 //! `contact_pressure.csv`). Unit conversions happen here and only here: scenes are in µm, MPa,
 //! mm/s, °C; the core works in µm–MPa–s.
 
@@ -18,5 +18,6 @@ pub mod sweep;
 pub mod wiring;
 
 pub use error::AppError;
+pub use output::{RunResult, RunSummary, SlidingSummary};
 pub use scene::Scene;
-pub use simulation::{RunSummary, Simulation};
+pub use simulation::Simulation;

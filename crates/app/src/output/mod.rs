@@ -4,8 +4,13 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+mod summary;
+
+pub use summary::{
+    ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
+};
+
 use crate::error::AppError;
-use crate::simulation::RunResult;
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> AppError + '_ {
     move |source| AppError::Io {
@@ -111,7 +116,7 @@ pub fn human_summary(result: &RunResult) -> String {
             sl.steps_per_contact,
             sl.resolving_increment().map_or(String::new(), |ds| format!(
                 " — fewer than {}: µ_force may be several % low, set loading.slide_increment_um ≤ {ds:.3}",
-                crate::simulation::MIN_STEPS_PER_CONTACT
+                MIN_STEPS_PER_CONTACT
             ))
         );
         let _ = writeln!(

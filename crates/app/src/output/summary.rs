@@ -1,0 +1,163 @@
+//! What a run reports: the types of `summary.json` (field order is the file's key order) and
+//! the result a run hands to the writers.
+
+use fe_core::model::ContactNode;
+use serde::Serialize;
+
+/// Time split of a run, s.
+#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq)]
+pub struct Timings {
+    /// Mesh and model set-up (numbering, sparsity pattern).
+    pub mesh_s: f64,
+    /// Element and contact assembly.
+    pub assembly_s: f64,
+    /// Sparse factorisations.
+    pub factorisation_s: f64,
+    /// Triangular solves.
+    pub solve_s: f64,
+}
+
+/// The small-strain half-plane reference for a single sine (Westergaard), with the
+/// instantaneous plane-strain modulus of the material.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct WestergaardReference {
+    /// Full-contact pressure p*, MPa.
+    pub full_contact_pressure_mpa: f64,
+    /// Contact fraction 2a/λ.
+    pub contact_fraction: f64,
+    /// Penetration depth A(1 − cos 2πa/λ), µm.
+    pub penetration_um: f64,
+    /// (FE − Westergaard)/Westergaard of the contact fraction.
+    pub contact_fraction_deviation: f64,
+}
+
+/// Fewest slide steps a contact crossing should take: surface A at −35 °C (a contact 7 % of
+/// the period) gives µ_force 0.0328 in 3.5 steps, 0.0351 in 14 and 0.0353 in 28 (the spectral
+/// estimate 0.0354); surface B at 25 °C 0.0269 in 12 steps and 0.0269 in 23.
+pub const MIN_STEPS_PER_CONTACT: f64 = 12.0;
+
+/// What a sliding run adds to `summary.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SlidingSummary {
+    /// µ from the reaction forces, over the last whole period.
+    pub mu_force: f64,
+    /// µ from the dissipated energy, over the last whole period.
+    pub mu_energy: f64,
+    /// The semi-analytical µ0 = π (E'/p̄) tan δ (h/λ)³.
+    pub mu_semi_analytical: f64,
+    /// E' at f = v/λ and the temperature, MPa.
+    pub storage_at_excitation_mpa: f64,
+    /// tan δ at f = v/λ and the temperature.
+    pub tan_delta_at_excitation: f64,
+    /// Excitation frequency v/λ, Hz.
+    pub excitation_hz: f64,
+    /// Steady state reached (else stopped at max_periods).
+    pub steady: bool,
+    /// Constant-speed periods slid.
+    pub periods: f64,
+    /// Per-period µ_force.
+    pub period_mu_force: Vec<f64>,
+    /// Stored energy at the end (ALLSE), µm²·MPa per unit depth.
+    pub allse: f64,
+    /// Viscous dissipation of the whole run (ALLCD).
+    pub allcd: f64,
+    /// Interface friction work (ALLFD).
+    pub allfd: f64,
+    /// External work of the whole run: the indentation's stored and dissipated energy at its
+    /// end, plus the work of the moving surface and the top load while sliding.
+    pub external_work: f64,
+    /// (W_ext − ALLSE − ALLCD − ALLFD)/W_ext.
+    pub energy_balance_error: f64,
+    /// Sliding steps and Newton iterations.
+    pub sliding_steps: usize,
+    /// Newton iterations of the accepted sliding steps.
+    pub sliding_newton_iterations: usize,
+    /// Newton iterations spent in sliding attempts that failed and were cut back.
+    pub sliding_failed_newton_iterations: usize,
+    /// Slide increment, µm.
+    pub slide_increment_um: f64,
+    /// Steps in which a point of the rubber crosses a contact patch: the last period's mean
+    /// patch width (contact fraction × period / patches at the end) over the slide increment.
+    /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (README, "Slide
+    /// increment and narrow contacts").
+    pub steps_per_contact: f64,
+}
+
+impl SlidingSummary {
+    /// The slide increment (µm) that would cross a contact in [`MIN_STEPS_PER_CONTACT`] steps,
+    /// when this run took fewer; `None` when it took enough.
+    pub fn resolving_increment(&self) -> Option<f64> {
+        (self.steps_per_contact < MIN_STEPS_PER_CONTACT)
+            .then(|| self.slide_increment_um * self.steps_per_contact / MIN_STEPS_PER_CONTACT)
+    }
+}
+
+/// What a run reports (`summary.json`).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RunSummary {
+    /// Contact length / period.
+    pub contact_fraction: f64,
+    /// Penetration depth, µm (DESIGN.md §4).
+    pub penetration_um: f64,
+    /// Total normal contact force / period, MPa.
+    pub mean_pressure_mpa: f64,
+    /// Largest nodal contact pressure, MPa.
+    pub max_pressure_mpa: f64,
+    /// Number of contact patches.
+    pub contact_patches: usize,
+    /// Free unknowns.
+    pub dofs: usize,
+    /// Elements.
+    pub elements: usize,
+    /// Nodes.
+    pub nodes: usize,
+    /// Contact element size used, µm.
+    pub contact_size_um: f64,
+    /// Load increments.
+    pub steps: usize,
+    /// Newton iterations in all.
+    pub newton_iterations: usize,
+    /// Cut-backs.
+    pub cutbacks: usize,
+    /// Augmented-Lagrange loops.
+    pub augmentations: usize,
+    /// Largest remaining penetration of a node into the surface, µm (the contact error).
+    pub max_penetration_um: f64,
+    /// Vertical displacement of the top, µm.
+    pub top_displacement_um: f64,
+    /// Wall-clock time of the whole run, s.
+    pub wall_s: f64,
+    /// Time split.
+    pub timings: Timings,
+    /// The surface, material, contact law and solver used.
+    pub model: ModelDescription,
+    /// Small-strain closed form, for a single sine.
+    pub westergaard: Option<WestergaardReference>,
+    /// Sliding results (speed > 0).
+    #[serde(flatten)]
+    pub sliding: Option<SlidingSummary>,
+}
+
+/// One line for each adapter of the run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ModelDescription {
+    /// Surface.
+    pub surface: String,
+    /// Material.
+    pub material: String,
+    /// Contact law.
+    pub contact: String,
+    /// Linear solver.
+    pub solver: String,
+}
+
+/// The result of a run: the summary, the final contact face and the sliding record.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// The summary.
+    pub summary: RunSummary,
+    /// The contact face at the end.
+    pub contact_nodes: Vec<ContactNode>,
+    /// Per-step record of the sliding (empty for an indentation).
+    pub history: fe_core::SlidingHistory,
+}
