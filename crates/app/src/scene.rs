@@ -127,6 +127,12 @@ pub struct Loading {
     pub slide_increment_um: Option<f64>,
     /// Most periods of constant-speed sliding (default 6).
     pub max_periods: usize,
+    /// Fewest periods of constant-speed sliding before the run may stop as steady (default 2,
+    /// at least 2: the steady test compares the last two periods).
+    pub min_periods: usize,
+    /// Steady-state tolerance: sliding is steady once the per-period µ_force changes by less
+    /// than this fraction between two periods (default 0.005; in (0, 1)).
+    pub steady_tolerance: f64,
 }
 
 impl Default for Loading {
@@ -138,6 +144,8 @@ impl Default for Loading {
             acceleration_time_s: None,
             slide_increment_um: None,
             max_periods: 6,
+            min_periods: 2,
+            steady_tolerance: 0.005,
         }
     }
 }

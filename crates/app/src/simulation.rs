@@ -2,11 +2,10 @@
 
 use std::time::Instant;
 
-use fe_core::indentation::{indent, IndentationReport, IndentationSettings};
+use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
 use fe_core::model::CellModel;
-use fe_core::newton::LineSearch;
-use fe_core::sliding::{snapped_increment, SlidingReport, SlidingSettings};
+use fe_core::sliding::SlidingReport;
 use fe_core::FrictionEstimator;
 use fe_core::LinearSolver;
 use postproc::closed_form;
@@ -18,7 +17,7 @@ use crate::error::AppError;
 use crate::output::{
     ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
 };
-use crate::scene::{LineSearchSpec, Scene};
+use crate::scene::Scene;
 use crate::wiring;
 
 /// A scene made ready to run.
@@ -70,17 +69,7 @@ impl Simulation {
 
     /// Indents the cell and reports.
     pub fn run(mut self) -> Result<RunResult, AppError> {
-        let mut settings = IndentationSettings {
-            relative_tolerance: self.scene.numerics.relative_tolerance,
-            duration_s: self.scene.loading.indentation_time_s,
-            ..Default::default()
-        };
-        settings.newton.max_iterations = self.scene.numerics.max_iterations;
-        settings.newton.line_search = match self.scene.numerics.line_search {
-            LineSearchSpec::Energy => LineSearch::Energy,
-            LineSearchSpec::Residual => LineSearch::Residual,
-            LineSearchSpec::None => LineSearch::None,
-        };
+        let settings = wiring::indentation_settings(&self.scene);
         let (mut u, mut report) = indent(
             &mut self.model,
             self.solver.as_mut(),
@@ -90,7 +79,7 @@ impl Simulation {
         let mut sliding = None;
         let mut history = fe_core::SlidingHistory::default();
         if self.scene.loading.speed_mm_s > 0.0 {
-            let (u2, sr, ss) = self.slide(u, &report, &settings)?;
+            let (u2, sr, ss) = self.slide(u, &report)?;
             u = u2;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
@@ -186,33 +175,10 @@ impl Simulation {
         &mut self,
         u: Vec<f64>,
         ind: &IndentationReport,
-        settings: &IndentationSettings,
     ) -> Result<(Vec<f64>, SlidingReport, SlidingSummary), AppError> {
         let l = &self.scene.loading;
-        let v = 1e3 * l.speed_mm_s; // µm/s
-        let period = self.model.surface.period();
-        // λ_min/50 by default (README: convergence study), then a whole number of face
-        // elements or a whole fraction of one (fe_core::sliding::snapped_increment).
-        let spacing = self.model.mesh.contact_size;
-        let ds = snapped_increment(
-            l.slide_increment_um
-                .unwrap_or(self.model.surface.shortest_wavelength() / 50.0),
-            spacing,
-        );
-        // The ramp slides a whole number of increments, so that the constant-speed steps keep
-        // the surface's phase relative to the face nodes that the increment cycles through.
-        let ramp = l.acceleration_time_s.unwrap_or((2.0 * period / v).min(0.2));
-        let acceleration_time = 2.0 * (0.5 * v * ramp / ds).round() * ds / v;
-        let s = SlidingSettings {
-            speed: v,
-            acceleration_time,
-            slide_increment: ds,
-            max_periods: l.max_periods,
-            min_periods: 2,
-            steady_tolerance: 0.005,
-            relative_tolerance: settings.relative_tolerance,
-            newton: settings.newton,
-        };
+        let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
+        let (v, ds, period) = (s.speed, s.slide_increment, self.model.surface.period());
         let observe = |m: &CellModel, u: &[f64]| {
             let c = summarize(&m.contact_nodes(u), m.mesh.width, m.surface.as_ref(), m.placement);
             (c.contact_fraction, c.penetration_um)

@@ -2,15 +2,18 @@
 
 use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
+use fe_core::indentation::IndentationSettings;
 use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::CellParts;
+use fe_core::newton::LineSearch;
+use fe_core::sliding::{snapped_increment, SlidingSettings};
 use fe_core::solvers::{FaerLdlt, FaerLu, SprsPcg};
 use fe_core::{Constitutive, LinearSolver, RoughSurface};
 use material::linear_viscoelastic::LinearViscoelastic;
 use postproc::friction::SemiAnalytical;
 
 use crate::error::AppError;
-use crate::scene::{ElementSpec, Scene, SolverSpec};
+use crate::scene::{ElementSpec, LineSearchSpec, Scene, SolverSpec};
 
 /// Fewest elements per shortest wavelength accepted.
 pub const MIN_ELEMENTS_PER_WAVELENGTH: f64 = 8.0;
@@ -79,7 +82,73 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
             "numerics.relative_tolerance must lie in (0, 1)".into(),
         ));
     }
+    validate_steady_state(scene)
+}
+
+/// The steady-state test of the sliding: a tolerance in (0, 1) and at least two periods (the
+/// test compares two whole periods).
+fn validate_steady_state(scene: &Scene) -> Result<(), AppError> {
+    let tol = scene.loading.steady_tolerance;
+    if !(tol > 0.0 && tol < 1.0) {
+        return Err(AppError::Invalid(format!(
+            "loading.steady_tolerance must lie in (0, 1), got {tol}"
+        )));
+    }
+    if scene.loading.min_periods < 2 {
+        return Err(AppError::Invalid(format!(
+            "loading.min_periods must be at least 2 (steady sliding compares two periods), got {}",
+            scene.loading.min_periods
+        )));
+    }
     Ok(())
+}
+
+/// The indentation settings of a scene: its duration, the Newton tolerance, iteration cap and
+/// line search; the increments and cut-backs keep fe-core's defaults.
+pub fn indentation_settings(scene: &Scene) -> IndentationSettings {
+    let mut settings = IndentationSettings {
+        relative_tolerance: scene.numerics.relative_tolerance,
+        duration_s: scene.loading.indentation_time_s,
+        ..Default::default()
+    };
+    settings.newton.max_iterations = scene.numerics.max_iterations;
+    settings.newton.line_search = match scene.numerics.line_search {
+        LineSearchSpec::Energy => LineSearch::Energy,
+        LineSearchSpec::Residual => LineSearch::Residual,
+        LineSearchSpec::None => LineSearch::None,
+    };
+    settings
+}
+
+/// The sliding settings of a scene on `surface`, with face nodes `face_spacing_um` (µm) apart;
+/// Newton as in [`indentation_settings`].
+///
+/// The slide increment is `loading.slide_increment_um`, by default λ_min/50 (README:
+/// convergence study), snapped to a whole number of face elements or a whole fraction of one
+/// ([`snapped_increment`]). The ramp (default `min(0.2 s, 2λ/v)`) is rounded so that it slides
+/// a whole number of increments: the constant-speed steps then keep the surface's phase
+/// relative to the face nodes that the increment cycles through.
+pub fn sliding_settings(scene: &Scene, surface: &dyn RoughSurface, face_spacing_um: f64) -> SlidingSettings {
+    let l = &scene.loading;
+    let v = 1e3 * l.speed_mm_s; // µm/s
+    let period = surface.period();
+    let ds = snapped_increment(
+        l.slide_increment_um.unwrap_or(surface.shortest_wavelength() / 50.0),
+        face_spacing_um,
+    );
+    let ramp = l.acceleration_time_s.unwrap_or((2.0 * period / v).min(0.2));
+    let acceleration_time = 2.0 * (0.5 * v * ramp / ds).round() * ds / v;
+    let indentation = indentation_settings(scene);
+    SlidingSettings {
+        speed: v,
+        acceleration_time,
+        slide_increment: ds,
+        max_periods: l.max_periods,
+        min_periods: l.min_periods,
+        steady_tolerance: l.steady_tolerance,
+        relative_tolerance: indentation.relative_tolerance,
+        newton: indentation.newton,
+    }
 }
 
 /// The mesh settings of a scene for a surface period.
@@ -181,4 +250,35 @@ pub fn semi_analytical(
             wavelength_um: period_um,
         },
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Scene {
+        Scene::default_scene(&[]).unwrap()
+    }
+
+    #[test]
+    fn sliding_settings_work() {
+        let s = scene();
+        let surface = s.surface.build_in(None).unwrap();
+        let settings = sliding_settings(&s, surface.as_ref(), 1.0);
+        assert_eq!(settings.min_periods, 2);
+        assert_eq!(settings.steady_tolerance, 0.005);
+        assert_eq!(settings.slide_increment, 2.0, "λ/50 of the 100 µm sine");
+        assert_eq!(settings.newton, indentation_settings(&s).newton);
+        assert!(validate_steady_state(&s).is_ok());
+    }
+
+    #[test]
+    fn sliding_settings_handle_errors() {
+        for (tol, min) in [(0.0, 2), (1.0, 2), (f64::NAN, 2), (0.01, 1)] {
+            let mut s = scene();
+            s.loading.steady_tolerance = tol;
+            s.loading.min_periods = min;
+            assert!(validate_steady_state(&s).is_err(), "{tol} {min}");
+        }
+    }
 }
