@@ -1,15 +1,16 @@
-//! `Simulation::new(scene)?.run()?`: mesh, model, indentation, what the run reports.
+//! `Simulation::new(scene)?.run()?`: mesh, model, indentation, sliding, what the run reports.
 
 use std::time::Instant;
 
 use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
 use fe_core::model::CellModel;
-use fe_core::sliding::SlidingReport;
+use fe_core::sliding::{SlidingReport, SlidingSettings};
 use fe_core::FrictionEstimator;
 use fe_core::LinearSolver;
+use fe_core::SlidingHistory;
 use postproc::closed_form;
-use postproc::contact_patch::summarize;
+use postproc::contact_patch::{summarize, ContactSummary};
 use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
 use surface::SurfaceSpec;
 
@@ -67,7 +68,7 @@ impl Simulation {
         self.solver.name()
     }
 
-    /// Indents the cell and reports.
+    /// Indents the cell, slides it when the scene has a speed, and reports.
     pub fn run(mut self) -> Result<RunResult, AppError> {
         let settings = wiring::indentation_settings(&self.scene);
         let (mut u, mut report) = indent(
@@ -76,62 +77,54 @@ impl Simulation {
             self.scene.loading.pressure_mpa,
             &settings,
         )?;
-        let mut sliding = None;
-        let mut history = fe_core::SlidingHistory::default();
+        let mut slid = None;
         if self.scene.loading.speed_mm_s > 0.0 {
-            let (u2, sr, ss) = self.slide(u, &report)?;
+            let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
+            let (u2, sr) = self.slide(u, &report, &s)?;
             u = u2;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
             report.cutbacks += sr.cutbacks;
             report.factorisation_seconds += sr.factorisation_seconds;
             report.solve_seconds += sr.solve_seconds;
-            history = sr.history;
-            sliding = Some(ss);
+            slid = Some((sr, s));
         }
         report.assembly_seconds = self.model.assembly_seconds;
         let nodes = self.model.contact_nodes(&u);
-        let m = &self.model;
-        let mut contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement);
-        if let Some(ss) = sliding.as_mut() {
-            // Steady averages over the last period.
-            contact.contact_fraction =
-                period_mean(&history, |s| s.contact_fraction).unwrap_or(contact.contact_fraction);
-            contact.penetration_um = period_mean(&history, |s| s.penetration_um).unwrap_or(contact.penetration_um);
-            let patch_width = contact.contact_fraction * m.mesh.width / contact.patches.len().max(1) as f64;
-            ss.steps_per_contact = patch_width / ss.slide_increment_um;
-            if let Some(resolving) = ss.resolving_increment() {
-                tracing::warn!(
-                    "the rubber crosses a contact patch in {:.1} slide steps of {:.4} µm (fewer than \
-                     {MIN_STEPS_PER_CONTACT}): µ_force may be several per cent low; set loading.slide_increment_um \
-                     to at most {resolving:.3}",
-                    ss.steps_per_contact,
-                    ss.slide_increment_um
-                );
-            }
-        }
-        // The closed form with the rubber's modulus at the loading frequency (for a viscoelastic
-        // rubber the glassy modulus would be meaningless here).
-        let reference_modulus = self.loading_modulus;
-        let westergaard = match self.scene.surface {
-            SurfaceSpec::Sine {
-                wavelength_um,
-                amplitude_um,
-            } if amplitude_um > 0.0 => {
-                let pstar =
-                    closed_form::westergaard_full_contact_pressure(reference_modulus, amplitude_um, wavelength_um);
-                let a = closed_form::westergaard_half_width(self.scene.loading.pressure_mpa, pstar, wavelength_um);
-                let fraction = 2.0 * a / wavelength_um;
-                Some(WestergaardReference {
-                    full_contact_pressure_mpa: pstar,
-                    contact_fraction: fraction,
-                    penetration_um: closed_form::westergaard_penetration(amplitude_um, a, wavelength_um),
-                    contact_fraction_deviation: (contact.contact_fraction - fraction) / fraction,
-                })
-            }
-            _ => None,
+        let contact = self.final_contact(&nodes, slid.as_ref().map(|(sr, _)| &sr.history));
+        let sliding = match &slid {
+            Some((sr, s)) => Some(self.sliding_summary(sr, s, &contact)?),
+            None => None,
         };
-        let summary = RunSummary {
+        let summary = self.summary(&contact, &report, sliding);
+        Ok(RunResult {
+            summary,
+            contact_nodes: nodes,
+            history: slid.map(|(sr, _)| sr.history).unwrap_or_default(),
+        })
+    }
+
+    /// The contact at the end; when sliding, its fraction and penetration are the steady
+    /// averages over the last period.
+    fn final_contact(&self, nodes: &[fe_core::model::ContactNode], history: Option<&SlidingHistory>) -> ContactSummary {
+        let m = &self.model;
+        let mut contact = summarize(nodes, m.mesh.width, m.surface.as_ref(), m.placement);
+        if let Some(h) = history {
+            contact.contact_fraction = period_mean(h, |s| s.contact_fraction).unwrap_or(contact.contact_fraction);
+            contact.penetration_um = period_mean(h, |s| s.penetration_um).unwrap_or(contact.penetration_um);
+        }
+        contact
+    }
+
+    /// What the run reports, from the final contact, the run's counts and the sliding results.
+    fn summary(
+        &self,
+        contact: &ContactSummary,
+        report: &IndentationReport,
+        sliding: Option<SlidingSummary>,
+    ) -> RunSummary {
+        let m = &self.model;
+        RunSummary {
             contact_fraction: contact.contact_fraction,
             penetration_um: contact.penetration_um,
             mean_pressure_mpa: contact.mean_pressure_mpa,
@@ -160,48 +153,80 @@ impl Simulation {
                 contact: m.contact.as_ref().map_or("none".into(), |c| c.name()),
                 solver: self.solver.name().to_string(),
             },
-            westergaard,
+            westergaard: self.westergaard(contact.contact_fraction),
             sliding,
+        }
+    }
+
+    /// The small-strain closed form for a single sine, with the rubber's modulus at the loading
+    /// frequency (for a viscoelastic rubber the glassy modulus would be meaningless here);
+    /// `fe_contact_fraction` is the run's, for the deviation.
+    fn westergaard(&self, fe_contact_fraction: f64) -> Option<WestergaardReference> {
+        let SurfaceSpec::Sine {
+            wavelength_um,
+            amplitude_um,
+        } = self.scene.surface
+        else {
+            return None;
         };
-        Ok(RunResult {
-            summary,
-            contact_nodes: nodes,
-            history,
+        if amplitude_um <= 0.0 || amplitude_um.is_nan() {
+            return None;
+        }
+        let pstar = closed_form::westergaard_full_contact_pressure(self.loading_modulus, amplitude_um, wavelength_um);
+        let a = closed_form::westergaard_half_width(self.scene.loading.pressure_mpa, pstar, wavelength_um);
+        let fraction = 2.0 * a / wavelength_um;
+        Some(WestergaardReference {
+            full_contact_pressure_mpa: pstar,
+            contact_fraction: fraction,
+            penetration_um: closed_form::westergaard_penetration(amplitude_um, a, wavelength_um),
+            contact_fraction_deviation: (fe_contact_fraction - fraction) / fraction,
         })
     }
 
-    /// Acceleration and steady sliding after the indentation; the estimators.
+    /// Acceleration and steady sliding after the indentation.
     fn slide(
         &mut self,
         u: Vec<f64>,
         ind: &IndentationReport,
-    ) -> Result<(Vec<f64>, SlidingReport, SlidingSummary), AppError> {
-        let l = &self.scene.loading;
-        let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
-        let (v, ds, period) = (s.speed, s.slide_increment, self.model.surface.period());
+        s: &SlidingSettings,
+    ) -> Result<(Vec<f64>, SlidingReport), AppError> {
         let observe = |m: &CellModel, u: &[f64]| {
             let c = summarize(&m.contact_nodes(u), m.mesh.width, m.surface.as_ref(), m.placement);
             (c.contact_fraction, c.penetration_um)
         };
-        let (u, sr) = fe_core::sliding::slide(
+        let start = fe_core::sliding::SlidingStart {
+            time_s: self.scene.loading.indentation_time_s,
+            stored_energy: ind.stored_energy,
+            dissipation: ind.dissipation,
+        };
+        Ok(fe_core::sliding::slide(
             &mut self.model,
             self.solver.as_mut(),
             u,
-            fe_core::sliding::SlidingStart {
-                time_s: l.indentation_time_s,
-                stored_energy: ind.stored_energy,
-                dissipation: ind.dissipation,
-            },
-            &s,
+            start,
+            s,
             &observe,
-        )?;
-        let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, v, period, self.scene.temperature_c)?;
+        )?)
+    }
+
+    /// The estimators and the energy balance of a sliding run `sr` made with settings `s`, and
+    /// how well its slide increment resolves the final `contact` (warns when too coarsely).
+    fn sliding_summary(
+        &self,
+        sr: &SlidingReport,
+        s: &SlidingSettings,
+        contact: &ContactSummary,
+    ) -> Result<SlidingSummary, AppError> {
+        let period = self.model.surface.period();
+        let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, s.speed, period, self.scene.temperature_c)?;
         let est = |x: Option<fe_core::FrictionEstimate>| x.map_or(f64::NAN, |e| e.mu);
         let last = sr.history.samples.last().copied().unwrap_or_default();
         // The history's cumulative external work: the indentation's stored and dissipated
         // energy at its end, plus the surface's and the top load's work over every step.
         let external = last.external_work;
         let (allse, allcd, allfd) = (last.stored_energy, last.viscous_dissipation, last.friction_work);
+        let used = used_increment(&sr.history).unwrap_or(s.slide_increment);
+        let patch_width = contact.contact_fraction * self.model.mesh.width / contact.patches.len().max(1) as f64;
         let summary = SlidingSummary {
             mu_force: est(ForceEstimator.estimate(&sr.history)),
             mu_energy: est(EnergyEstimator.estimate(&sr.history)),
@@ -220,10 +245,27 @@ impl Simulation {
             sliding_steps: sr.steps,
             sliding_newton_iterations: sr.newton_iterations,
             sliding_failed_newton_iterations: sr.failed_newton_iterations,
-            slide_increment_um: ds,
-            // From the run's final contact summary (`Simulation::run`).
-            steps_per_contact: f64::NAN,
+            slide_increment_um: used,
+            requested_slide_increment_um: s.slide_increment,
+            steps_per_contact: patch_width / used,
         };
-        Ok((u, sr, summary))
+        if let Some(resolving) = summary.resolving_increment() {
+            tracing::warn!(
+                "the rubber crosses a contact patch in {:.1} slide steps of {:.4} µm (fewer than \
+                 {MIN_STEPS_PER_CONTACT}): µ_force may be several per cent low; set loading.slide_increment_um \
+                 to at most {resolving:.3}",
+                summary.steps_per_contact,
+                summary.slide_increment_um
+            );
+        }
+        Ok(summary)
     }
+}
+
+/// The mean slide increment actually used over the last whole period, µm: the period over the
+/// steps in it (cut-backs make it smaller than the requested one); `None` when the record is
+/// shorter than a period.
+fn used_increment(history: &SlidingHistory) -> Option<f64> {
+    let steps = history.last_period()?.len().checked_sub(1).filter(|&n| n > 0)?;
+    Some(history.period_um / steps as f64)
 }

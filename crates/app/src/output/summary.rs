@@ -74,10 +74,15 @@ pub struct SlidingSummary {
     pub sliding_newton_iterations: usize,
     /// Newton iterations spent in sliding attempts that failed and were cut back.
     pub sliding_failed_newton_iterations: usize,
-    /// Slide increment, µm.
+    /// Mean slide increment actually used over the last whole period (the period over the
+    /// steps in it), µm; below the requested one when steps were cut back.
     pub slide_increment_um: f64,
+    /// Slide increment requested: `loading.slide_increment_um` (default λ_min/50) snapped to
+    /// the face elements, µm.
+    pub requested_slide_increment_um: f64,
     /// Steps in which a point of the rubber crosses a contact patch: the last period's mean
-    /// patch width (contact fraction × period / patches at the end) over the slide increment.
+    /// patch width (contact fraction × period / patches at the end) over the slide increment
+    /// actually used (`slide_increment_um`).
     /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (README, "Slide
     /// increment and narrow contacts").
     pub steps_per_contact: f64,
