@@ -5,7 +5,10 @@
 //! `contact_pressure.csv`). Unit conversions happen here and only here: scenes are in µm, MPa,
 //! mm/s, °C; the core works in µm–MPa–s.
 
+pub mod cli;
+pub mod commands;
 pub mod curves;
+pub mod dispatch;
 pub mod error;
 pub mod fit_cmd;
 pub mod output;

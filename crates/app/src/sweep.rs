@@ -11,9 +11,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::error::AppError;
-use crate::output::{write_atomic, write_run};
-use crate::scene::{EstimatorSpec, Scene};
-use crate::simulation::Simulation;
+use crate::output::write_atomic;
+use crate::scene::Scene;
 
 /// The scene files named by `inputs` (directories give their `*.ron`, sorted).
 pub fn collect_scenes(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, AppError> {
@@ -46,13 +45,7 @@ pub fn collect_scenes(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, AppError> {
 }
 
 fn run_one(scene_file: &Path, dir: &Path, overrides: &[String]) -> Result<(), AppError> {
-    let scene = Scene::load(scene_file, overrides)?;
-    if let EstimatorSpec::Spectral { points } = scene.estimator {
-        crate::spectral_cmd::run(&scene, points, dir)?;
-        return Ok(());
-    }
-    let result = Simulation::new(scene)?.run()?;
-    write_run(dir, &result)
+    crate::dispatch::run_scene(Scene::load(scene_file, overrides)?, dir).map(|_| ())
 }
 
 /// Runs the scenes with `jobs` parallel jobs into `out/<scene stem>/`, each with the

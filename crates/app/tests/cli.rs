@@ -224,7 +224,18 @@ fn fit_writes_a_usable_material_and_reports_bad_data() {
     let err = stderr(&o);
     assert!(err.contains("bad.csv:3") && err.contains("not a number"), "{err}");
     let o = hysfric(&["fit", data, "--tref", "-45", "--target", "loss"], dir.path());
-    assert!(stderr(&o).contains("use storage, tan-delta or both"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("[possible values: storage, tan-delta, both]"),
+        "{}",
+        stderr(&o)
+    );
+    let o = hysfric(&["fit", "--help"], dir.path());
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        help.contains("storage") && help.contains("tan-delta") && help.contains("both"),
+        "{help}"
+    );
 }
 
 #[test]

@@ -1,0 +1,225 @@
+//! The command line, parsed by clap: one argument struct per subcommand (the help text is
+//! these doc comments).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use material::prony_fit::FitTarget;
+
+/// hysfric — finite-element prediction of the hysteretic part of rubber friction.
+///
+/// A 2D plane-strain periodic cell of rubber is pressed onto a rigid rough surface. Scenes are
+/// RON files (see README.md, "Scene file"); every key except `surface` and `material` has a
+/// default. Units: µm, MPa, s, mm/s, °C.
+#[derive(Parser)]
+#[command(name = "hysfric", version, about, long_about)]
+pub struct Cli {
+    /// Log progress (-v: info, -vv: every sliding step with its force, contact and top
+    /// displacement, and every Newton iteration) to stderr.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run a scene (or, without one, the built-in default scene) and write its results.
+    ///
+    /// Writes DIR/summary.json and DIR/contact_pressure.csv and prints a short summary.
+    Run(RunArgs),
+    /// Validate a scene and print the model it would build (DOFs, elements, surface, material).
+    Check(CheckArgs),
+    /// Write a material's master curves (E', E'', tan δ vs frequency) at several temperatures.
+    ///
+    /// Writes DIR/curves.csv (temperature_C,frequency_Hz,storage_MPa,loss_MPa,tan_delta) on a
+    /// log grid 1e-8…1e16 Hz and DIR/curves.svg with 100 Hz and 900 Hz marked.
+    Curves(CurvesArgs),
+    /// Fit a Prony series to DMTA data (isotherms or a master curve) and write a material file.
+    ///
+    /// Isotherms (temperature_C,frequency_Hz,storage_MPa,loss_MPa) are shifted into a master
+    /// curve at --tref and a WLF law is fitted; a master curve (frequency_Hz,storage_MPa,loss_MPa)
+    /// is taken as it is. Writes MATERIAL.ron, MATERIAL.fit.md (the report) and MATERIAL.fit.svg.
+    Fit(FitArgs),
+    /// Friction master curves µ(v, T) with the spectral (half-plane, small-strain) estimator.
+    ///
+    /// Writes DIR/mu_curves.csv (temperature_C,speed_mm_s,mu,contact_fraction,penetration_um,wall_s)
+    /// and DIR/mu_curves.svg.
+    Spectral(SpectralArgs),
+    /// Run many scenes in parallel, resumably, and tabulate µ_force, µ_energy, µ0 and h.
+    ///
+    /// Each scene writes OUT/<scene>/; scenes whose summary.json exists are skipped. Writes
+    /// OUT/table.md and OUT/table.csv.
+    Sweep(SweepArgs),
+    /// Time a scene: run it several times and print the median time and its split.
+    Bench(BenchArgs),
+}
+
+/// `hysfric run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// Scene file (RON). Omit it to run the built-in default scene.
+    pub scene: Option<PathBuf>,
+    /// Output directory [default: out/<scene name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scene key with a RON value, e.g. --set loading.pressure_mpa=0.3
+    /// or --set 'surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)'. Repeatable.
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+/// `hysfric check`.
+#[derive(Args)]
+pub struct CheckArgs {
+    /// Scene file (RON). Omit it to check the built-in default scene.
+    pub scene: Option<PathBuf>,
+    /// Override a scene key (as for `run`).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+/// `hysfric curves`.
+#[derive(Args)]
+pub struct CurvesArgs {
+    /// Material file (RON), e.g. materials/one_term_example.ron.
+    pub material: PathBuf,
+    /// Temperatures, °C, comma separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "-50,25,150",
+        allow_hyphen_values = true
+    )]
+    pub temps: Vec<f64>,
+    /// Output directory [default: out/<material name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// What `hysfric fit --target` fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Target {
+    /// E' only.
+    Storage,
+    /// tan δ only.
+    TanDelta,
+    /// E' and tan δ jointly.
+    Both,
+}
+
+impl Target {
+    /// The tag in the default output file name (`<data>_<tag><terms>.ron`).
+    pub fn file_tag(self) -> &'static str {
+        match self {
+            Target::Storage => "storage",
+            Target::TanDelta => "tandelta",
+            Target::Both => "joint",
+        }
+    }
+}
+
+impl From<Target> for FitTarget {
+    fn from(t: Target) -> Self {
+        match t {
+            Target::Storage => FitTarget::Storage,
+            Target::TanDelta => FitTarget::TanDelta,
+            Target::Both => FitTarget::Both,
+        }
+    }
+}
+
+/// `hysfric fit`.
+#[derive(Args)]
+pub struct FitArgs {
+    /// DMTA CSV file.
+    pub data: PathBuf,
+    /// Number of Prony terms.
+    #[arg(long, default_value_t = 40)]
+    pub terms: usize,
+    /// What to fit: storage (E' only), tan-delta, or both (E' and tan δ jointly).
+    #[arg(long, value_enum, default_value_t = Target::Both)]
+    pub target: Target,
+    /// Reference temperature of the master curve, °C.
+    #[arg(long, allow_hyphen_values = true)]
+    pub tref: f64,
+    /// Frequency window of interest LO,HI (Hz) where the fit must be best.
+    #[arg(long, value_delimiter = ',')]
+    pub window_hz: Option<Vec<f64>>,
+    /// Temperatures (°C) at which the window applies [default: tref].
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub temps: Vec<f64>,
+    /// Weight of tan δ against E' in a joint fit.
+    #[arg(long, default_value_t = 3.0)]
+    pub weight: f64,
+    /// Bulk modulus of the rubber, MPa (does not relax).
+    #[arg(long, default_value_t = 2000.0)]
+    pub bulk_mpa: f64,
+    /// Optimise the relaxation times too (slower; default: log-spaced over the data's span).
+    #[arg(long)]
+    pub free_times: bool,
+    /// Material file to write [default: out/<data>_<target><terms>.ron].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `hysfric spectral`.
+#[derive(Args)]
+pub struct SpectralArgs {
+    /// Scene file (RON); its surface, material and pressure are used.
+    pub scene: PathBuf,
+    /// Speed range LO..HI in mm/s, log-spaced.
+    #[arg(long, default_value = "1e-4..1e2")]
+    pub speeds: String,
+    /// Number of speeds.
+    #[arg(long, default_value_t = 50)]
+    pub count: usize,
+    /// Temperatures, °C.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "-50,25,150",
+        allow_hyphen_values = true
+    )]
+    pub temps: Vec<f64>,
+    /// Grid points over the period.
+    #[arg(long, default_value_t = 4096)]
+    pub points: usize,
+    /// Override a scene key (as for `run`).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub overrides: Vec<String>,
+    /// Output directory [default: out/<scene>_spectral].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `hysfric sweep`.
+#[derive(Args)]
+pub struct SweepArgs {
+    /// Scene files and/or directories of scene files.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Parallel jobs [default: number of cores].
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output directory.
+    #[arg(long, default_value = "out/sweep")]
+    pub out: PathBuf,
+    /// Override a key in every scene (as for `run`), e.g. --set mesh.contact_size_um=0.5
+    /// for a quicker, coarser study. Repeatable.
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+/// `hysfric bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Scene file (RON). Omit it to time the built-in default scene.
+    pub scene: Option<PathBuf>,
+    /// Number of runs.
+    #[arg(long, default_value_t = 5)]
+    pub repeat: usize,
+    /// Override a scene key (as for `run`).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub overrides: Vec<String>,
+}

@@ -1,0 +1,56 @@
+//! One function per subcommand, each taking its parsed arguments ([`crate::cli`]) and
+//! printing what the command reports; errors go back to `main`, which prints them.
+
+mod bench;
+mod check;
+mod curves;
+mod fit;
+mod run;
+mod spectral;
+mod sweep;
+
+use std::path::{Path, PathBuf};
+
+pub use bench::bench;
+pub use check::check;
+pub use curves::curves;
+pub use fit::fit;
+pub use run::run;
+pub use spectral::spectral;
+pub use sweep::sweep;
+
+use crate::cli::Command;
+use crate::error::AppError;
+use crate::scene::Scene;
+
+/// Runs the subcommand.
+pub fn dispatch(command: Command) -> Result<(), AppError> {
+    match command {
+        Command::Run(a) => run(a),
+        Command::Check(a) => check(a),
+        Command::Curves(a) => curves(a),
+        Command::Fit(a) => fit(a),
+        Command::Spectral(a) => spectral(a),
+        Command::Sweep(a) => sweep(a),
+        Command::Bench(a) => bench(a),
+    }
+}
+
+/// The scene file with `--set` overrides, or without a file the built-in default scene.
+fn load(scene: Option<&Path>, overrides: &[String]) -> Result<Scene, AppError> {
+    match scene {
+        Some(path) => Scene::load(path, overrides),
+        None => Scene::default_scene(overrides),
+    }
+}
+
+/// The file stem of `path` as text, or `fallback`.
+fn stem(path: Option<&Path>, fallback: &str) -> String {
+    path.and_then(|p| p.file_stem())
+        .map_or(fallback.into(), |n| n.to_string_lossy().to_string())
+}
+
+/// `out`, or `out/<name>` by default.
+fn out_dir(out: Option<PathBuf>, name: &str) -> PathBuf {
+    out.unwrap_or_else(|| PathBuf::from("out").join(name))
+}
