@@ -372,3 +372,36 @@ fn sweep_runs_scenes_resumably_and_tabulates() {
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(table.contains("already done"), "{table}");
 }
+
+/// A scene nested 20 000 brackets deep, through `--set` (the patcher) and as a `--set` value:
+/// exit code 2 and a syntax error, no stack overflow.
+#[test]
+fn deeply_nested_input_is_a_clean_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let deep = |inner: &str| format!("{}{inner}{}", "(".repeat(20_000), ")".repeat(20_000));
+    let scene = format!(
+        "Scene(\n  surface: {},\n  material: Elastic(youngs_mpa: 10.0, poisson: 0.49),\n)",
+        deep("Sine(wavelength_um: 100.0, amplitude_um: 4.0)")
+    );
+    std::fs::write(dir.path().join("deep.ron"), scene).unwrap();
+    let value = format!("surface={}", deep("1"));
+    for args in [
+        vec!["check", "deep.ron"],
+        vec!["check", "deep.ron", "--set", "loading.pressure_mpa=0.5"],
+        vec!["check", "--set", value.as_str()],
+    ] {
+        let o = hysfric(&args, dir.path());
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{:?}: {err}", &args[..2]);
+        assert!(!err.contains("overflow") && !err.contains("panicked"), "{err}");
+        if args.len() > 2 {
+            assert!(err.contains("nested deeper than 64 levels"), "{err}");
+        }
+    }
+    let o = hysfric(&["check", "deep.ron", "--set", "loading.pressure_mpa=0.5"], dir.path());
+    assert!(
+        stderr(&o).contains("deep.ron:2:75: nested deeper than 64 levels"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -1,0 +1,216 @@
+//! `--set key.path=value`: edits a RON document as a tree, keeping struct and enum-variant
+//! names (which a generic `ron::Value` would lose), then prints it back for serde.
+//!
+//! `--set loading.pressure_mpa=0.3` replaces (or inserts) one field;
+//! `--set 'surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)'` replaces a whole value;
+//! a missing parent is created as an anonymous struct (`mesh: (contact_size_um: 0.5)`).
+
+mod parser;
+
+pub use parser::{SyntaxError, MAX_DEPTH};
+
+/// A RON value as a tree.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Node {
+    /// `Name(field: v, …)` or `(field: v, …)`.
+    Struct(Option<String>, Vec<(String, Node)>),
+    /// `Name(v, …)` or `(v, …)`.
+    Tuple(Option<String>, Vec<Node>),
+    /// `[v, …]`.
+    List(Vec<Node>),
+    /// `{k: v, …}`.
+    Map(Vec<(Node, Node)>),
+    /// A number, string, char, bool or unit identifier, as written.
+    Atom(String),
+}
+
+/// A parsed document: leading attributes (`#![enable(..)]`) and the root value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Document {
+    attributes: Vec<String>,
+    root: Node,
+}
+
+fn write(node: &Node, out: &mut String) {
+    let name = |n: &Option<String>, out: &mut String| {
+        if let Some(n) = n {
+            out.push_str(n);
+        }
+    };
+    match node {
+        Node::Struct(n, fields) => {
+            name(n, out);
+            out.push('(');
+            for (i, (f, v)) in fields.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                out.push_str(f);
+                out.push_str(": ");
+                write(v, out);
+            }
+            out.push(')');
+        }
+        Node::Tuple(n, items) => {
+            name(n, out);
+            out.push('(');
+            for (i, v) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write(v, out);
+            }
+            out.push(')');
+        }
+        Node::List(items) => {
+            out.push('[');
+            for (i, v) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write(v, out);
+            }
+            out.push(']');
+        }
+        Node::Map(entries) => {
+            out.push('{');
+            for (i, (k, v)) in entries.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write(k, out);
+                out.push_str(": ");
+                write(v, out);
+            }
+            out.push('}');
+        }
+        Node::Atom(a) => out.push_str(a),
+    }
+}
+
+impl Document {
+    /// Parses a RON document.
+    pub fn parse(text: &str) -> Result<Self, SyntaxError> {
+        let (attributes, root) = parser::parse(text)?;
+        Ok(Self { attributes, root })
+    }
+
+    /// The document as RON text.
+    pub fn to_ron(&self) -> String {
+        let mut out = self.attributes.join("\n");
+        if !out.is_empty() {
+            out.push('\n');
+        }
+        write(&self.root, &mut out);
+        out
+    }
+
+    /// Applies `key.path=value`.
+    pub fn apply(&mut self, assignment: &str) -> Result<(), String> {
+        let (path, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| format!("'{assignment}': expected key.path=value, e.g. loading.pressure_mpa=0.3"))?;
+        let keys: Vec<&str> = path.trim().split('.').map(str::trim).collect();
+        if keys
+            .iter()
+            .any(|k| k.is_empty() || !k.chars().all(|c| c.is_alphanumeric() || c == '_'))
+        {
+            return Err(format!(
+                "'{path}': a key path is field names joined by '.', e.g. mesh.contact_size_um"
+            ));
+        }
+        if keys.len() > MAX_DEPTH {
+            return Err(format!("'{path}': a key path is at most {MAX_DEPTH} fields deep"));
+        }
+        let value = parser::parse(value.trim())
+            .map_err(|e| {
+                format!(
+                    "'{assignment}': the value is not valid RON ({} at column {})",
+                    e.message, e.column
+                )
+            })?
+            .1;
+        let mut node = &mut self.root;
+        for (depth, key) in keys.iter().enumerate() {
+            let Node::Struct(_, fields) = node else {
+                return Err(format!(
+                    "'{path}': '{}' is not a struct with named fields",
+                    keys[..depth].join(".")
+                ));
+            };
+            let idx = match fields.iter().position(|(f, _)| f == key) {
+                Some(i) => i,
+                None => {
+                    fields.push((key.to_string(), Node::Struct(None, Vec::new())));
+                    fields.len() - 1
+                }
+            };
+            node = &mut fields[idx].1;
+        }
+        *node = value;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SCENE: &str = "// comment\nScene(\n  surface: Sine(wavelength_um: 100.0, amplitude_um: 4.0), /* c */\n  material: Elastic(youngs_mpa: 10.0, poisson: 0.4995),\n  loading: (pressure_mpa: 1.0),\n  list: [(a: 1, b: \"x,)\"), (a: 2, b: 'c')],\n  t: Some(3),\n)";
+
+    #[test]
+    fn overrides_work() {
+        let mut d = Document::parse(SCENE).unwrap();
+        d.apply("loading.pressure_mpa=0.3").unwrap();
+        d.apply("surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)")
+            .unwrap();
+        d.apply("mesh.contact_size_um = 0.5").unwrap();
+        d.apply("contact=Penalty(factor: 10.0)").unwrap();
+        d.apply("contact.factor=20.0").unwrap();
+        let text = d.to_ron();
+        assert!(text.contains("pressure_mpa: 0.3"), "{text}");
+        assert!(text.contains("amplitude_um: 0.5"));
+        assert!(text.contains("mesh: (contact_size_um: 0.5)"));
+        assert!(text.contains("contact: Penalty(factor: 20.0)"));
+        assert!(text.contains("b: \"x,)\""));
+        assert!(text.contains("t: Some(3)"));
+        // Round trip.
+        assert_eq!(Document::parse(&text).unwrap(), d);
+    }
+
+    #[test]
+    fn overrides_handle_errors() {
+        let mut d = Document::parse(SCENE).unwrap();
+        assert!(d.apply("loading.pressure_mpa").is_err());
+        assert!(d.apply("surface.wavelength_um.x=1").is_err());
+        assert!(d.apply("loading.pressure_mpa=(").is_err());
+        assert!(d.apply("=3").is_err());
+        let e = Document::parse("Scene(\n  a: 1,\n  b: (c: 2\n)").unwrap_err();
+        assert_eq!(e.line, 4);
+        assert!(Document::parse("Scene(a: 1) trailing").is_err());
+    }
+
+    /// 20 000 nested brackets give a syntax error at the 65th, not a stack overflow; 64 parse.
+    #[test]
+    fn nesting_is_limited() {
+        for open in ["(", "[", "{", "Some("] {
+            let text = format!("{}1{}", open.repeat(20_000), ")".repeat(20_000));
+            let e = Document::parse(&text).unwrap_err();
+            assert_eq!(e.message, format!("nested deeper than {MAX_DEPTH} levels"), "{open}");
+            assert_eq!((e.line, e.column), (1, (MAX_DEPTH + 1) * open.len()), "{open}");
+        }
+        let text = format!("Scene(\n  a: {}1{})", "(".repeat(20_000), ")".repeat(20_000));
+        let e = Document::parse(&text).unwrap_err();
+        assert_eq!((e.line, e.column), (2, 6 + MAX_DEPTH - 1), "{e:?}");
+        let ok = format!("{}1{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));
+        assert_eq!(Document::parse(&ok).unwrap().to_ron(), ok);
+        let mut d = Document::parse(SCENE).unwrap();
+        let e = d.apply(&format!("surface={}1{}", "(".repeat(20_000), ")".repeat(20_000)));
+        assert!(e.unwrap_err().contains("nested deeper than 64 levels"));
+        let long_path = vec!["a"; 20_000].join(".");
+        assert!(d
+            .apply(&format!("{long_path}=1"))
+            .unwrap_err()
+            .contains("at most 64 fields"));
+    }
+}
