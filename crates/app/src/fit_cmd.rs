@@ -74,6 +74,15 @@ pub fn report(req: &FitRequest, o: &FitOutcome) -> String {
     let e0 = o.fit.model.instantaneous_youngs();
     let einf = o.fit.model.relaxation_modulus(1e300, 0.0).unwrap_or(f64::NAN);
     let _ = writeln!(r, "glassy E0 = {e0:.4} MPa, relaxed E∞ = {einf:.4} MPa\n");
+    master_curve_section(&mut r, o);
+    errors_section(&mut r, o);
+    consistency_section(&mut r, o);
+    tradeoff_section(&mut r, o);
+    r
+}
+
+/// The shift factors and the WLF law, when the data were isotherms.
+fn master_curve_section(r: &mut String, o: &FitOutcome) {
     if let (Some(ov), Some(sf), Some(w)) = (&o.overlap_shifts, &o.shifts, &o.wlf) {
         let _ = writeln!(r, "## Master curve\n");
         let _ = writeln!(
@@ -93,6 +102,10 @@ pub fn report(req: &FitRequest, o: &FitOutcome) -> String {
         }
         let _ = writeln!(r);
     }
+}
+
+/// The model's errors against the master curve, over the span and in the window.
+fn errors_section(r: &mut String, o: &FitOutcome) {
     let _ = writeln!(r, "## Errors (model vs master-curve data)\n");
     let _ = writeln!(
         r,
@@ -115,6 +128,10 @@ pub fn report(req: &FitRequest, o: &FitOutcome) -> String {
     if let Some(w) = o.window_wiggle {
         let _ = writeln!(r, ", {w:.4} in the window");
     }
+}
+
+/// Bands where E' and tan δ cannot both be fitted.
+fn consistency_section(r: &mut String, o: &FitOutcome) {
     let _ = writeln!(r, "\n## E' and tan δ consistency\n");
     if o.conflicts.is_empty() {
         let _ = writeln!(
@@ -143,6 +160,10 @@ pub fn report(req: &FitRequest, o: &FitOutcome) -> String {
             "\nWeigh E' against tan δ with `--weight` (the trade-off is below).\n"
         );
     }
+}
+
+/// The Pareto front of joint fits over the tan δ weight.
+fn tradeoff_section(r: &mut String, o: &FitOutcome) {
     let _ = writeln!(r, "## Trade-off of joint fits (`--target both --weight w`)\n");
     let _ = writeln!(r, "| w | RMS E' error | max abs tan δ error |\n|---|---|---|");
     for p in &o.pareto {
@@ -154,7 +175,6 @@ pub fn report(req: &FitRequest, o: &FitOutcome) -> String {
             p.errors.max_abs_tan_delta
         );
     }
-    r
 }
 
 /// Runs the fit and writes the material, its report and its plot.

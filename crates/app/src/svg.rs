@@ -62,6 +62,47 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
+/// Grid lines and labels at the decades of the log10 range `(x0, x1)` of a panel at `top`,
+/// `pw` wide (at most about 12 labels).
+fn x_ticks(s: &mut String, top: f64, (x0, x1): (f64, f64), pw: f64) {
+    let step = ((x1 - x0) / 12.0).ceil().max(1.0) as i32;
+    let mut d = x0.ceil() as i32;
+    while (d as f64) <= x1 {
+        let x = LEFT + (d as f64 - x0) / (x1 - x0) * pw;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{x}" y1="{top}" x2="{x}" y2="{}" stroke="#ddd"/>"##,
+            top + PANEL_H
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{x}" y="{}" text-anchor="middle">1e{d}</text>"#,
+            top + PANEL_H + 15.0
+        );
+        d += step;
+    }
+}
+
+/// Five grid lines and labels over the y range `(y0, y1)` (log10 values when `log_y`).
+fn y_ticks(s: &mut String, top: f64, (y0, y1): (f64, f64), log_y: bool, pw: f64) {
+    for k in 0..=4 {
+        let v = y0 + (y1 - y0) * k as f64 / 4.0;
+        let y = top + PANEL_H - PANEL_H * k as f64 / 4.0;
+        let text = if log_y {
+            format!("{:.3e}", 10f64.powf(v))
+        } else {
+            format!("{v:.4}")
+        };
+        let _ = writeln!(
+            s,
+            r##"<line x1="{LEFT}" y1="{y}" x2="{}" y2="{y}" stroke="#eee"/><text x="{}" y="{}" text-anchor="end">{text}</text>"##,
+            LEFT + pw,
+            LEFT - 4.0,
+            y + 4.0
+        );
+    }
+}
+
 /// Stacked panels over a logarithmic x axis, with vertical markers `(x, label)`.
 pub fn log_x_plot(title: &str, x_label: &str, panels: &[Panel], markers: &[(f64, String)]) -> String {
     let height = TOP + panels.len() as f64 * (PANEL_H + GAP) + 20.0;
@@ -90,40 +131,8 @@ pub fn log_x_plot(title: &str, x_label: &str, panels: &[Panel], markers: &[(f64,
             s,
             r#"<rect x="{LEFT}" y="{top}" width="{pw}" height="{PANEL_H}" fill="none" stroke="black"/>"#
         );
-        // x ticks at decades.
-        let step = ((x1 - x0) / 12.0).ceil().max(1.0) as i32;
-        let mut d = x0.ceil() as i32;
-        while (d as f64) <= x1 {
-            let x = LEFT + (d as f64 - x0) / (x1 - x0) * pw;
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x}" y1="{top}" x2="{x}" y2="{}" stroke="#ddd"/>"##,
-                top + PANEL_H
-            );
-            let _ = writeln!(
-                s,
-                r#"<text x="{x}" y="{}" text-anchor="middle">1e{d}</text>"#,
-                top + PANEL_H + 15.0
-            );
-            d += step;
-        }
-        // y ticks: 5 levels.
-        for k in 0..=4 {
-            let v = y0 + (y1 - y0) * k as f64 / 4.0;
-            let y = top + PANEL_H - PANEL_H * k as f64 / 4.0;
-            let text = if panel.log_y {
-                format!("{:.3e}", 10f64.powf(v))
-            } else {
-                format!("{v:.4}")
-            };
-            let _ = writeln!(
-                s,
-                r##"<line x1="{LEFT}" y1="{y}" x2="{}" y2="{y}" stroke="#eee"/><text x="{}" y="{}" text-anchor="end">{text}</text>"##,
-                LEFT + pw,
-                LEFT - 4.0,
-                y + 4.0
-            );
-        }
+        x_ticks(&mut s, top, (x0, x1), pw);
+        y_ticks(&mut s, top, (y0, y1), panel.log_y, pw);
         let _ = writeln!(
             s,
             r#"<text transform="translate(16,{}) rotate(-90)" text-anchor="middle">{}</text>"#,

@@ -100,43 +100,7 @@ pub fn human_summary(result: &RunResult) -> String {
         s.max_penetration_um
     );
     if let Some(sl) = &s.sliding {
-        let _ = writeln!(
-            out,
-            "friction  µ_force {:.5}, µ_energy {:.5}, µ0 (semi-analytical) {:.5}; {} after {:.1} periods (per-period µ {:?})",
-            sl.mu_force,
-            sl.mu_energy,
-            sl.mu_semi_analytical,
-            if sl.steady { "steady" } else { "NOT steady (max_periods reached)" },
-            sl.periods,
-            sl.period_mu_force.iter().map(|m| format!("{m:.5}")).collect::<Vec<_>>()
-        );
-        let _ = writeln!(
-            out,
-            "accuracy  a contact is crossed in {:.1} slide steps{}",
-            sl.steps_per_contact,
-            sl.resolving_increment().map_or(String::new(), |ds| format!(
-                " — fewer than {}: µ_force may be several % low, set loading.slide_increment_um ≤ {ds:.3}",
-                MIN_STEPS_PER_CONTACT
-            ))
-        );
-        let _ = writeln!(
-            out,
-            "material  at v/λ = {:.4} Hz: E' = {:.4} MPa, tan δ = {:.4}",
-            sl.excitation_hz, sl.storage_at_excitation_mpa, sl.tan_delta_at_excitation
-        );
-        let _ = writeln!(
-            out,
-            "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps of {:.4} µm, {} Newton iterations (+{} in cut-back attempts)",
-            sl.external_work,
-            sl.allse,
-            sl.allcd,
-            sl.allfd,
-            100.0 * sl.energy_balance_error,
-            sl.sliding_steps,
-            sl.slide_increment_um,
-            sl.sliding_newton_iterations,
-            sl.sliding_failed_newton_iterations
-        );
+        sliding_lines(&mut out, sl);
     }
     if let Some(w) = &s.westergaard {
         let _ = writeln!(
@@ -148,4 +112,45 @@ pub fn human_summary(result: &RunResult) -> String {
         );
     }
     out
+}
+
+/// The friction, resolution, material and energy lines of a sliding run.
+fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
+    let _ = writeln!(
+        out,
+        "friction  µ_force {:.5}, µ_energy {:.5}, µ0 (semi-analytical) {:.5}; {} after {:.1} periods (per-period µ {:?})",
+        sl.mu_force,
+        sl.mu_energy,
+        sl.mu_semi_analytical,
+        if sl.steady { "steady" } else { "NOT steady (max_periods reached)" },
+        sl.periods,
+        sl.period_mu_force.iter().map(|m| format!("{m:.5}")).collect::<Vec<_>>()
+    );
+    let _ = writeln!(
+        out,
+        "accuracy  a contact is crossed in {:.1} slide steps{}",
+        sl.steps_per_contact,
+        sl.resolving_increment().map_or(String::new(), |ds| format!(
+            " — fewer than {}: µ_force may be several % low, set loading.slide_increment_um ≤ {ds:.3}",
+            MIN_STEPS_PER_CONTACT
+        ))
+    );
+    let _ = writeln!(
+        out,
+        "material  at v/λ = {:.4} Hz: E' = {:.4} MPa, tan δ = {:.4}",
+        sl.excitation_hz, sl.storage_at_excitation_mpa, sl.tan_delta_at_excitation
+    );
+    let _ = writeln!(
+        out,
+        "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps of {:.4} µm, {} Newton iterations (+{} in cut-back attempts)",
+        sl.external_work,
+        sl.allse,
+        sl.allcd,
+        sl.allfd,
+        100.0 * sl.energy_balance_error,
+        sl.sliding_steps,
+        sl.slide_increment_um,
+        sl.sliding_newton_iterations,
+        sl.sliding_failed_newton_iterations
+    );
 }
