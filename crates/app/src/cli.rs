@@ -1,6 +1,10 @@
 //! The command line, parsed by clap: one argument struct per subcommand (the help text is
 //! these doc comments).
 
+// The doc comments are the `--help` text, written for the terminal: `out/<scene name>` is not
+// an HTML tag.
+#![allow(rustdoc::invalid_html_tags)]
+
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};

@@ -1,9 +1,12 @@
 //! # hysfric (app) — the one place that wires a scene into concrete adapters
 //!
-//! `Scene` (RON) → [`wiring`] (material, contact law, surface, solver adapters) →
-//! [`simulation::Simulation`] (mesh, indentation, sliding) → [`output`] (the summary types, `summary.json`,
-//! `contact_pressure.csv`). Unit conversions happen here and only here: scenes are in µm, MPa,
-//! mm/s, °C; the core works in µm–MPa–s.
+//! `Scene` (RON, [`scene`]; `--set` patches through [`overrides`]) → [`wiring`] (material,
+//! contact law, surface, solver adapters and the solver settings) → [`simulation::Simulation`]
+//! (mesh, indentation, sliding) → [`output`] (the summary types, `summary.json`,
+//! `contact_pressure.csv`). [`dispatch`] chooses the estimator (finite element or spectral) of a
+//! scene; the command line is [`cli`] (parsing) and [`commands`] (one function per subcommand).
+//! Unit conversions happen here and only here: scenes are in µm, MPa, mm/s, °C; the core works
+//! in µm–MPa–s.
 
 pub mod cli;
 pub mod commands;
