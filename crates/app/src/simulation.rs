@@ -1,181 +1,25 @@
-//! `Simulation::new(scene)?.run()?`: mesh, model, indentation, what the run reports.
+//! `Simulation::new(scene)?.run()?`: mesh, model, indentation, sliding, what the run reports.
 
 use std::time::Instant;
 
-use fe_core::indentation::{indent, IndentationReport, IndentationSettings};
+use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
-use fe_core::model::{CellModel, ContactNode};
-use fe_core::newton::LineSearch;
-use fe_core::sliding::{snapped_increment, SlidingReport, SlidingSettings};
-use fe_core::LinearSolver;
+use fe_core::model::CellModel;
+use fe_core::sliding::{SlidingReport, SlidingSettings};
 use fe_core::{CellState, FrictionEstimator};
+use fe_core::LinearSolver;
+use fe_core::SlidingHistory;
 use postproc::closed_form;
-use postproc::contact_patch::summarize;
+use postproc::contact_patch::{summarize, ContactSummary};
 use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
-use serde::Serialize;
 use surface::SurfaceSpec;
 
 use crate::error::AppError;
-use crate::scene::{LineSearchSpec, Scene};
+use crate::output::{
+    ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
+};
+use crate::scene::Scene;
 use crate::wiring;
-
-/// Time split of a run, s.
-#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq)]
-pub struct Timings {
-    /// Mesh and model set-up (numbering, sparsity pattern).
-    pub mesh_s: f64,
-    /// Element and contact assembly.
-    pub assembly_s: f64,
-    /// Sparse factorisations.
-    pub factorisation_s: f64,
-    /// Triangular solves.
-    pub solve_s: f64,
-}
-
-/// The small-strain half-plane reference for a single sine (Westergaard), with the
-/// instantaneous plane-strain modulus of the material.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
-pub struct WestergaardReference {
-    /// Full-contact pressure p*, MPa.
-    pub full_contact_pressure_mpa: f64,
-    /// Contact fraction 2a/λ.
-    pub contact_fraction: f64,
-    /// Penetration depth A(1 − cos 2πa/λ), µm.
-    pub penetration_um: f64,
-    /// (FE − Westergaard)/Westergaard of the contact fraction.
-    pub contact_fraction_deviation: f64,
-}
-
-/// Fewest slide steps a contact crossing should take: surface A at −35 °C (a contact 7 % of
-/// the period) gives µ_force 0.0328 in 3.5 steps, 0.0351 in 14 and 0.0353 in 28 (the spectral
-/// estimate 0.0354); surface B at 25 °C 0.0269 in 12 steps and 0.0269 in 23.
-pub const MIN_STEPS_PER_CONTACT: f64 = 12.0;
-
-/// What a sliding run adds to `summary.json`.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct SlidingSummary {
-    /// µ from the reaction forces, over the last whole period.
-    pub mu_force: f64,
-    /// µ from the dissipated energy, over the last whole period.
-    pub mu_energy: f64,
-    /// The semi-analytical µ0 = π (E'/p̄) tan δ (h/λ)³.
-    pub mu_semi_analytical: f64,
-    /// E' at f = v/λ and the temperature, MPa.
-    pub storage_at_excitation_mpa: f64,
-    /// tan δ at f = v/λ and the temperature.
-    pub tan_delta_at_excitation: f64,
-    /// Excitation frequency v/λ, Hz.
-    pub excitation_hz: f64,
-    /// Steady state reached (else stopped at max_periods).
-    pub steady: bool,
-    /// Constant-speed periods slid.
-    pub periods: f64,
-    /// Per-period µ_force.
-    pub period_mu_force: Vec<f64>,
-    /// Stored energy at the end (ALLSE), µm²·MPa per unit depth.
-    pub allse: f64,
-    /// Viscous dissipation of the whole run (ALLCD).
-    pub allcd: f64,
-    /// Interface friction work (ALLFD).
-    pub allfd: f64,
-    /// External work of the whole run: the indentation's stored and dissipated energy at its
-    /// end, plus the work of the moving surface and the top load while sliding.
-    pub external_work: f64,
-    /// (W_ext − ALLSE − ALLCD − ALLFD)/W_ext.
-    pub energy_balance_error: f64,
-    /// Sliding steps and Newton iterations.
-    pub sliding_steps: usize,
-    /// Newton iterations of the accepted sliding steps.
-    pub sliding_newton_iterations: usize,
-    /// Newton iterations spent in sliding attempts that failed and were cut back.
-    pub sliding_failed_newton_iterations: usize,
-    /// Slide increment, µm.
-    pub slide_increment_um: f64,
-    /// Steps in which a point of the rubber crosses a contact patch: the last period's mean
-    /// patch width (contact fraction × period / patches at the end) over the slide increment.
-    /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (README, "Slide
-    /// increment and narrow contacts").
-    pub steps_per_contact: f64,
-}
-
-impl SlidingSummary {
-    /// The slide increment (µm) that would cross a contact in [`MIN_STEPS_PER_CONTACT`] steps,
-    /// when this run took fewer; `None` when it took enough.
-    pub fn resolving_increment(&self) -> Option<f64> {
-        (self.steps_per_contact < MIN_STEPS_PER_CONTACT)
-            .then(|| self.slide_increment_um * self.steps_per_contact / MIN_STEPS_PER_CONTACT)
-    }
-}
-
-/// What a run reports (`summary.json`).
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct RunSummary {
-    /// Contact length / period.
-    pub contact_fraction: f64,
-    /// Penetration depth, µm (DESIGN.md §4).
-    pub penetration_um: f64,
-    /// Total normal contact force / period, MPa.
-    pub mean_pressure_mpa: f64,
-    /// Largest nodal contact pressure, MPa.
-    pub max_pressure_mpa: f64,
-    /// Number of contact patches.
-    pub contact_patches: usize,
-    /// Free unknowns.
-    pub dofs: usize,
-    /// Elements.
-    pub elements: usize,
-    /// Nodes.
-    pub nodes: usize,
-    /// Contact element size used, µm.
-    pub contact_size_um: f64,
-    /// Load increments.
-    pub steps: usize,
-    /// Newton iterations in all.
-    pub newton_iterations: usize,
-    /// Cut-backs.
-    pub cutbacks: usize,
-    /// Augmented-Lagrange loops.
-    pub augmentations: usize,
-    /// Largest remaining penetration of a node into the surface, µm (the contact error).
-    pub max_penetration_um: f64,
-    /// Vertical displacement of the top, µm.
-    pub top_displacement_um: f64,
-    /// Wall-clock time of the whole run, s.
-    pub wall_s: f64,
-    /// Time split.
-    pub timings: Timings,
-    /// The surface, material, contact law and solver used.
-    pub model: ModelDescription,
-    /// Small-strain closed form, for a single sine.
-    pub westergaard: Option<WestergaardReference>,
-    /// Sliding results (speed > 0).
-    #[serde(flatten)]
-    pub sliding: Option<SlidingSummary>,
-}
-
-/// One line for each adapter of the run.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct ModelDescription {
-    /// Surface.
-    pub surface: String,
-    /// Material.
-    pub material: String,
-    /// Contact law.
-    pub contact: String,
-    /// Linear solver.
-    pub solver: String,
-}
-
-/// The result of a run: the summary, the final contact face and the sliding record.
-#[derive(Debug, Clone)]
-pub struct RunResult {
-    /// The summary.
-    pub summary: RunSummary,
-    /// The contact face at the end.
-    pub contact_nodes: Vec<ContactNode>,
-    /// Per-step record of the sliding (empty for an indentation).
-    pub history: fe_core::SlidingHistory,
-}
 
 /// A scene made ready to run.
 pub struct Simulation {
@@ -224,81 +68,68 @@ impl Simulation {
         self.solver.name()
     }
 
-    /// Indents the cell and reports.
+    /// Indents the cell, slides it when the scene has a speed, and reports.
     pub fn run(mut self) -> Result<RunResult, AppError> {
-        let mut settings = IndentationSettings {
-            relative_tolerance: self.scene.numerics.relative_tolerance,
-            duration_s: self.scene.loading.indentation_time_s,
-            ..Default::default()
-        };
-        settings.newton.max_iterations = self.scene.numerics.max_iterations;
-        settings.newton.line_search = match self.scene.numerics.line_search {
-            LineSearchSpec::Energy => LineSearch::Energy,
-            LineSearchSpec::Residual => LineSearch::Residual,
-            LineSearchSpec::None => LineSearch::None,
-        };
+        let settings = wiring::indentation_settings(&self.scene);
         let (mut state, mut report) = indent(
             &mut self.model,
             self.solver.as_mut(),
             self.scene.loading.pressure_mpa,
             &settings,
         )?;
-        let mut sliding = None;
-        let mut history = fe_core::SlidingHistory::default();
+        let mut slid = None;
         if self.scene.loading.speed_mm_s > 0.0 {
-            let (s2, sr, ss) = self.slide(state, &report, &settings)?;
-            state = s2;
+            let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
+            let (slid_state, sr) = self.slide(state, &report, &s)?;
+            state = slid_state;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
             report.cutbacks += sr.cutbacks;
             report.factorisation_seconds += sr.factorisation_seconds;
             report.solve_seconds += sr.solve_seconds;
-            history = sr.history;
-            sliding = Some(ss);
+            slid = Some((sr, s));
         }
         report.assembly_seconds = self.model.assembly_seconds();
         let nodes = self.model.contact_nodes(&state);
-        let m = &self.model;
-        let mut contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
-        if let Some(ss) = sliding.as_mut() {
-            // Steady averages over the last period.
-            contact.contact_fraction =
-                period_mean(&history, |s| s.contact_fraction).unwrap_or(contact.contact_fraction);
-            contact.penetration_um = period_mean(&history, |s| s.penetration_um).unwrap_or(contact.penetration_um);
-            let patch_width = contact.contact_fraction * m.mesh.width / contact.patches.len().max(1) as f64;
-            ss.steps_per_contact = patch_width / ss.slide_increment_um;
-            if let Some(resolving) = ss.resolving_increment() {
-                tracing::warn!(
-                    "the rubber crosses a contact patch in {:.1} slide steps of {:.4} µm (fewer than \
-                     {MIN_STEPS_PER_CONTACT}): µ_force may be several per cent low; set loading.slide_increment_um \
-                     to at most {resolving:.3}",
-                    ss.steps_per_contact,
-                    ss.slide_increment_um
-                );
-            }
-        }
-        // The closed form with the rubber's modulus at the loading frequency (for a viscoelastic
-        // rubber the glassy modulus would be meaningless here).
-        let reference_modulus = self.loading_modulus;
-        let westergaard = match self.scene.surface {
-            SurfaceSpec::Sine {
-                wavelength_um,
-                amplitude_um,
-            } if amplitude_um > 0.0 => {
-                let pstar =
-                    closed_form::westergaard_full_contact_pressure(reference_modulus, amplitude_um, wavelength_um);
-                let a = closed_form::westergaard_half_width(self.scene.loading.pressure_mpa, pstar, wavelength_um);
-                let fraction = 2.0 * a / wavelength_um;
-                Some(WestergaardReference {
-                    full_contact_pressure_mpa: pstar,
-                    contact_fraction: fraction,
-                    penetration_um: closed_form::westergaard_penetration(amplitude_um, a, wavelength_um),
-                    contact_fraction_deviation: (contact.contact_fraction - fraction) / fraction,
-                })
-            }
-            _ => None,
+        let contact = self.final_contact(&nodes, state.shift, slid.as_ref().map(|(sr, _)| &sr.history));
+        let sliding = match &slid {
+            Some((sr, s)) => Some(self.sliding_summary(sr, s, &contact)?),
+            None => None,
         };
-        let summary = RunSummary {
+        let summary = self.summary(&contact, &report, sliding);
+        Ok(RunResult {
+            summary,
+            contact_nodes: nodes,
+            history: slid.map(|(sr, _)| sr.history).unwrap_or_default(),
+        })
+    }
+
+    /// The contact at the end; when sliding, its fraction and penetration are the steady
+    /// averages over the last period.
+    fn final_contact(
+        &self,
+        nodes: &[fe_core::model::ContactNode],
+        shift: f64,
+        history: Option<&SlidingHistory>,
+    ) -> ContactSummary {
+        let m = &self.model;
+        let mut contact = summarize(nodes, m.mesh.width, m.surface.as_ref(), m.placement(shift));
+        if let Some(h) = history {
+            contact.contact_fraction = period_mean(h, |s| s.contact_fraction).unwrap_or(contact.contact_fraction);
+            contact.penetration_um = period_mean(h, |s| s.penetration_um).unwrap_or(contact.penetration_um);
+        }
+        contact
+    }
+
+    /// What the run reports, from the final contact, the run's counts and the sliding results.
+    fn summary(
+        &self,
+        contact: &ContactSummary,
+        report: &IndentationReport,
+        sliding: Option<SlidingSummary>,
+    ) -> RunSummary {
+        let m = &self.model;
+        RunSummary {
             contact_fraction: contact.contact_fraction,
             penetration_um: contact.penetration_um,
             mean_pressure_mpa: contact.mean_pressure_mpa,
@@ -327,77 +158,81 @@ impl Simulation {
                 contact: m.contact.as_ref().map_or("none".into(), |c| c.name()),
                 solver: self.solver.name().to_string(),
             },
-            westergaard,
+            westergaard: self.westergaard(contact.contact_fraction),
             sliding,
+        }
+    }
+
+    /// The small-strain closed form for a single sine, with the rubber's modulus at the loading
+    /// frequency (for a viscoelastic rubber the glassy modulus would be meaningless here);
+    /// `fe_contact_fraction` is the run's, for the deviation.
+    fn westergaard(&self, fe_contact_fraction: f64) -> Option<WestergaardReference> {
+        let SurfaceSpec::Sine {
+            wavelength_um,
+            amplitude_um,
+        } = self.scene.surface
+        else {
+            return None;
         };
-        Ok(RunResult {
-            summary,
-            contact_nodes: nodes,
-            history,
+        if amplitude_um <= 0.0 || amplitude_um.is_nan() {
+            return None;
+        }
+        let pstar = closed_form::westergaard_full_contact_pressure(self.loading_modulus, amplitude_um, wavelength_um);
+        let a = closed_form::westergaard_half_width(self.scene.loading.pressure_mpa, pstar, wavelength_um);
+        let fraction = 2.0 * a / wavelength_um;
+        Some(WestergaardReference {
+            full_contact_pressure_mpa: pstar,
+            contact_fraction: fraction,
+            penetration_um: closed_form::westergaard_penetration(amplitude_um, a, wavelength_um),
+            contact_fraction_deviation: (fe_contact_fraction - fraction) / fraction,
         })
     }
 
-    /// Acceleration and steady sliding after the indentation; the estimators.
+    /// Acceleration and steady sliding after the indentation.
     fn slide(
         &mut self,
         state: CellState,
         ind: &IndentationReport,
-        settings: &IndentationSettings,
-    ) -> Result<(CellState, SlidingReport, SlidingSummary), AppError> {
-        let l = &self.scene.loading;
-        let v = 1e3 * l.speed_mm_s; // µm/s
-        let period = self.model.surface.period();
-        // λ_min/50 by default (README: convergence study), then a whole number of face
-        // elements or a whole fraction of one (fe_core::sliding::snapped_increment).
-        let spacing = self.model.mesh.contact_size;
-        let ds = snapped_increment(
-            l.slide_increment_um
-                .unwrap_or(self.model.surface.shortest_wavelength() / 50.0),
-            spacing,
-        );
-        // The ramp slides a whole number of increments, so that the constant-speed steps keep
-        // the surface's phase relative to the face nodes that the increment cycles through.
-        let ramp = l.acceleration_time_s.unwrap_or((2.0 * period / v).min(0.2));
-        let acceleration_time = 2.0 * (0.5 * v * ramp / ds).round() * ds / v;
-        let s = SlidingSettings {
-            speed: v,
-            acceleration_time,
-            slide_increment: ds,
-            max_periods: l.max_periods,
-            min_periods: 2,
-            steady_tolerance: 0.005,
-            relative_tolerance: settings.relative_tolerance,
-            newton: settings.newton,
-        };
+        s: &SlidingSettings,
+    ) -> Result<(CellState, SlidingReport), AppError> {
         let observe = |m: &CellModel, st: &CellState| {
-            let c = summarize(
-                &m.contact_nodes(st),
-                m.mesh.width,
-                m.surface.as_ref(),
-                m.placement(st.shift),
-            );
+            let c = summarize(&m.contact_nodes(st), m.mesh.width, m.surface.as_ref(), m.placement(st.shift));
             (c.contact_fraction, c.penetration_um)
         };
-        let (state, sr) = fe_core::sliding::slide(
+        let start = fe_core::sliding::SlidingStart {
+            time_s: self.scene.loading.indentation_time_s,
+            stored_energy: ind.stored_energy,
+            dissipation: ind.dissipation,
+        };
+        Ok(fe_core::sliding::slide(
             &mut self.model,
             self.solver.as_mut(),
             state,
-            fe_core::sliding::SlidingStart {
-                time_s: l.indentation_time_s,
-                stored_energy: ind.stored_energy,
-                dissipation: ind.dissipation,
-            },
-            &s,
+            start,
+            s,
             &observe,
             &ForceEstimator,
-        )?;
-        let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, v, period, self.scene.temperature_c)?;
+        )?)
+    }
+
+    /// The estimators and the energy balance of a sliding run `sr` made with settings `s`, and
+    /// how well its slide increment resolves the final `contact` (warns when too coarsely).
+    fn sliding_summary(
+        &self,
+        sr: &SlidingReport,
+        s: &SlidingSettings,
+        contact: &ContactSummary,
+    ) -> Result<SlidingSummary, AppError> {
+        let period = self.model.surface.period();
+        let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, s.speed, period, self.scene.temperature_c)?;
         let est = |x: Option<fe_core::FrictionEstimate>| x.map_or(f64::NAN, |e| e.mu);
         let last = sr.history.samples.last().copied().unwrap_or_default();
         // The history's cumulative external work: the indentation's stored and dissipated
         // energy at its end, plus the surface's and the top load's work over every step.
         let external = last.external_work;
         let (allse, allcd, allfd) = (last.stored_energy, last.viscous_dissipation, last.friction_work);
+        let used = used_increment(&sr.history).unwrap_or(s.slide_increment);
+        let patch_width = contact.contact_fraction * self.model.mesh.width / contact.patches.len().max(1) as f64;
         let summary = SlidingSummary {
             mu_force: est(ForceEstimator.estimate(&sr.history)),
             mu_energy: est(EnergyEstimator.estimate(&sr.history)),
@@ -416,10 +251,27 @@ impl Simulation {
             sliding_steps: sr.steps,
             sliding_newton_iterations: sr.newton_iterations,
             sliding_failed_newton_iterations: sr.failed_newton_iterations,
-            slide_increment_um: ds,
-            // From the run's final contact summary (`Simulation::run`).
-            steps_per_contact: f64::NAN,
+            slide_increment_um: used,
+            requested_slide_increment_um: s.slide_increment,
+            steps_per_contact: patch_width / used,
         };
-        Ok((state, sr, summary))
+        if let Some(resolving) = summary.resolving_increment() {
+            tracing::warn!(
+                "the rubber crosses a contact patch in {:.1} slide steps of {:.4} µm (fewer than \
+                 {MIN_STEPS_PER_CONTACT}): µ_force may be several per cent low; set loading.slide_increment_um \
+                 to at most {resolving:.3}",
+                summary.steps_per_contact,
+                summary.slide_increment_um
+            );
+        }
+        Ok(summary)
     }
+}
+
+/// The mean slide increment actually used over the last whole period, µm: the period over the
+/// steps in it (cut-backs make it smaller than the requested one); `None` when the record is
+/// shorter than a period.
+fn used_increment(history: &SlidingHistory) -> Option<f64> {
+    let steps = history.last_period()?.len().checked_sub(1).filter(|&n| n > 0)?;
+    Some(history.period_um / steps as f64)
 }
