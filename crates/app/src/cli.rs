@@ -78,6 +78,11 @@ pub struct RunArgs {
 pub struct CheckArgs {
     /// Scene file (RON). Omit it to check the built-in default scene.
     pub scene: Option<PathBuf>,
+    /// Also indent the cell and check the assembled tangent (elements, contact, Coulomb
+    /// interface) against central differences of the residual at a sliding state; exits
+    /// with code 2 when it is inconsistent.
+    #[arg(long)]
+    pub tangent: bool,
     /// Override a scene key (as for `run`).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub overrides: Vec<String>,

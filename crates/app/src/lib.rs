@@ -21,6 +21,7 @@ pub mod simulation;
 pub mod spectral_cmd;
 pub mod svg;
 pub mod sweep;
+pub mod tangent_cmd;
 pub mod wiring;
 
 pub use error::AppError;

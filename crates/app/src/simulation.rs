@@ -6,9 +6,9 @@ use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
 use fe_core::model::CellModel;
 use fe_core::sliding::{SlidingReport, SlidingSettings};
-use fe_core::{CellState, FrictionEstimator};
 use fe_core::LinearSolver;
 use fe_core::SlidingHistory;
+use fe_core::{CellState, FrictionEstimator};
 use postproc::closed_form;
 use postproc::contact_patch::{summarize, ContactSummary};
 use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
@@ -56,6 +56,16 @@ impl Simulation {
             linear,
             loading_modulus,
         })
+    }
+
+    /// The scene being run.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The model and the solver, for procedures run outside [`Simulation::run`].
+    pub(crate) fn model_and_solver(&mut self) -> (&mut CellModel, &mut dyn LinearSolver) {
+        (&mut self.model, self.solver.as_mut())
     }
 
     /// The model that would run (for `hysfric check`).
@@ -196,7 +206,12 @@ impl Simulation {
         s: &SlidingSettings,
     ) -> Result<(CellState, SlidingReport), AppError> {
         let observe = |m: &CellModel, st: &CellState| {
-            let c = summarize(&m.contact_nodes(st), m.mesh.width, m.surface.as_ref(), m.placement(st.shift));
+            let c = summarize(
+                &m.contact_nodes(st),
+                m.mesh.width,
+                m.surface.as_ref(),
+                m.placement(st.shift),
+            );
             (c.contact_fraction, c.penetration_um)
         };
         let start = fe_core::sliding::SlidingStart {

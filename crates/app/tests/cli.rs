@@ -103,6 +103,28 @@ fn check_prints_the_model() {
     );
 }
 
+/// `check --tangent` on the default scene (40-term rubber, frictionless) and on a Coulomb
+/// scene: measured best relative errors 1.3e−9 and 3.6e−10 (8 of 8 contact nodes slipping).
+#[test]
+fn check_tangent_reports_a_consistent_tangent() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/paper/B_25C_storage10.ron");
+    for args in [
+        vec!["check", "--tangent", "--set", "mesh.contact_size_um=1.0"],
+        vec!["check", scene, "--tangent", "--set", "mesh.contact_size_um=0.5"],
+    ] {
+        let o = hysfric(&args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        let best = out
+            .lines()
+            .filter_map(|l| l.split("relative error ").nth(1))
+            .filter_map(|t| t.split_whitespace().next()?.parse::<f64>().ok())
+            .fold(f64::INFINITY, f64::min);
+        assert!(out.contains("consistent") && best < 1e-8, "{out}");
+    }
+}
+
 #[test]
 fn bad_input_gets_a_clear_error_and_no_panic() {
     let dir = tempfile::tempdir().unwrap();
