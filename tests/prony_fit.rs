@@ -1,4 +1,4 @@
-//! Prony identification on the synthetic EPDM of shared/data (ground truth: WLF C1 = 17.4,
+//! Prony identification on the synthetic EPDM shipped in data/ (ground truth: WLF C1 = 17.4,
 //! C2 = 51.6 °C at −45 °C; exact master curve in epdm_master_m45C.csv).
 
 use material::dmta::{read_dmta, DmtaData, DmtaPoint};
@@ -7,7 +7,7 @@ use material::prony_fit::{fit_errors, tan_delta_wiggle, FitSettings, FitTarget};
 use std::path::Path;
 
 fn data(name: &str) -> DmtaData {
-    read_dmta(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(name)).unwrap()
+    read_dmta(&Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(name)).unwrap()
 }
 
 fn exact_master() -> Vec<DmtaPoint> {

@@ -216,7 +216,7 @@ fn viscoelastic_material_files_run_in_scenes() {
 #[test]
 fn fit_writes_a_usable_material_and_reports_bad_data() {
     let dir = tempfile::tempdir().unwrap();
-    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/epdm_isotherms.csv");
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/epdm_isotherms.csv");
     let o = hysfric(
         &[
             "fit", data, "--tref", "-45", "--terms", "20", "--target", "both", "--out", "m/f.ron",
