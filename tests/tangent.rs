@@ -9,7 +9,7 @@ use fe_core::indentation::{indent, IndentationSettings};
 use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::{CellModel, CellParts};
 use fe_core::solvers::FaerLu;
-use fe_core::tangent_check::{tangent_check_ladder, TangentCheck};
+use fe_core::tangent_check::{sliding_probe, tangent_check_ladder, TangentCheck};
 use fe_core::{CellState, Constitutive, StepLoad};
 use material::prony::{PronySeries, PronyTerm};
 
@@ -30,24 +30,6 @@ fn indented(law: Box<dyn Constitutive>, mu: f64) -> (CellModel, CellState) {
     let mut model = CellModel::new(parts).unwrap();
     let (state, _) = indent(&mut model, &mut FaerLu::default(), 0.5, &IndentationSettings::default()).unwrap();
     (model, state)
-}
-
-/// The surface slid by `ds` µm from the indented state with the interface's stick points
-/// committed where the nodes are: the contact's middle sticks, its edges (low pressure) slip.
-fn slid_by(model: &mut CellModel, state: &mut CellState, ds: f64) -> StepLoad<'static> {
-    let start = StepLoad {
-        shift: state.shift,
-        load: state.load,
-        friction: true,
-        ..StepLoad::default()
-    };
-    let u = state.u.clone();
-    model.commit_contact(state, &start, &u);
-    StepLoad {
-        dt: 1e-3,
-        shift: state.shift - ds,
-        ..start
-    }
 }
 
 fn check(model: &mut CellModel, state: &mut CellState, step: &StepLoad) -> Vec<TangentCheck> {
@@ -76,7 +58,7 @@ fn tangent_matches_finite_differences_with_coulomb_stick_and_slip() {
     for (ds, all_slip) in [(0.0005, false), (0.02, true)] {
         let law = Box::new(material::NeoHooke::new(1.5, 1500.0).unwrap());
         let (mut model, mut state) = indented(law, 0.3);
-        let step = slid_by(&mut model, &mut state, ds);
+        let step = sliding_probe(&model, &mut state, ds, 1e-3);
         let ladder = check(&mut model, &mut state, &step);
         let best = ladder.iter().map(|c| c.relative_error).fold(f64::INFINITY, f64::min);
         let c = ladder[0];
@@ -107,7 +89,7 @@ fn tangent_matches_finite_differences_frictionless_viscoelastic() {
     )
     .unwrap();
     let (mut model, mut state) = indented(Box::new(law), 0.0);
-    let step = slid_by(&mut model, &mut state, 0.3);
+    let step = sliding_probe(&model, &mut state, 0.3, 1e-3);
     let ladder = check(&mut model, &mut state, &step);
     let best = ladder.iter().map(|c| c.relative_error).fold(f64::INFINITY, f64::min);
     assert!(ladder[0].nodes_in_contact > 4);

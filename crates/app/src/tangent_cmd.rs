@@ -4,8 +4,7 @@
 //! interface all at once (`fe_core::tangent_check`).
 
 use fe_core::indentation::indent;
-use fe_core::tangent_check::{tangent_check_ladder, TangentCheck};
-use fe_core::StepLoad;
+use fe_core::tangent_check::{sliding_probe, tangent_check_ladder, TangentCheck};
 
 use crate::error::AppError;
 use crate::simulation::Simulation;
@@ -26,20 +25,10 @@ impl Simulation {
         let (model, solver) = self.model_and_solver();
         let (mut state, _) = indent(model, solver, pressure, &settings)?;
         let h = model.mesh.contact_size;
-        let start = StepLoad {
-            shift: state.shift,
-            load: state.load,
-            friction: true,
-            ..StepLoad::default()
-        };
-        let u = state.u.clone();
-        model.commit_contact(&mut state, &start, &u);
         let ds = 1e-3 * h;
-        let step = StepLoad {
-            dt: if speed > 0.0 { ds / speed } else { settings.duration_s },
-            shift: state.shift - ds,
-            ..start
-        };
+        let dt = if speed > 0.0 { ds / speed } else { settings.duration_s };
+        let step = sliding_probe(model, &mut state, ds, dt);
+        let u = state.u.clone();
         Ok(tangent_check_ladder(
             model,
             &mut state,

@@ -25,6 +25,26 @@ pub struct TangentCheck {
     pub nodes_slipping: usize,
 }
 
+/// A sliding state to check at: the interface's stick points committed where the nodes of
+/// `state` are (friction on), and the step that moves the surface on by `ds` µm over `dt` s
+/// from there (with a Coulomb interface, small `ds` leave the contact's middle sticking and
+/// its low-pressure edges slipping).
+pub fn sliding_probe(model: &CellModel, state: &mut CellState, ds: f64, dt: f64) -> StepLoad<'static> {
+    let start = StepLoad {
+        shift: state.shift,
+        load: state.load,
+        friction: true,
+        ..StepLoad::default()
+    };
+    let u = state.u.clone();
+    model.commit_contact(state, &start, &u);
+    StepLoad {
+        dt,
+        shift: state.shift - ds,
+        ..start
+    }
+}
+
 /// The pseudo-random direction of the check (entries in [−1, 1]).
 fn direction(n: usize) -> Vec<f64> {
     let mut seed = 0x2545_f491_4f6c_dd1du64;
