@@ -1,8 +1,15 @@
 //! Sliding verification: full-contact viscoelastic sliding against the closed form, the energy
 //! balance, force vs energy friction, elastic sliding without friction, periodicity, and the
 //! spectral estimator against the FE.
+//!
+//! The references, the errors the current code gives and the tolerances asserted (≈ 2× those
+//! errors, or round-off for exact zeros) are in tests/reference/sliding.json; the slide-increment
+//! ladder behind `MIN_STEPS_PER_CONTACT` is in tests/reference/slide_increment.json.
 
-use hysfric::output::{RunResult, SlidingSummary};
+mod common;
+use common::reference;
+
+use hysfric::output::{RunResult, SlidingSummary, MIN_STEPS_PER_CONTACT};
 use hysfric::{Scene, Simulation};
 use material::spec::MaterialSpec;
 use nalgebra::Complex;
@@ -38,6 +45,7 @@ fn plane_strain(omega: f64) -> Complex<f64> {
 
 #[test]
 fn full_contact_sliding_matches_closed_form_and_balances_energy() {
+    let reference = reference("sliding");
     let k = TAU / LAMBDA;
     let amplitude = 0.05;
     for speed_mm_s in [3.0, 10.0, 30.0] {
@@ -64,13 +72,18 @@ fn full_contact_sliding_matches_closed_form_and_balances_energy() {
             "contact opened: {}",
             r.summary.contact_fraction
         );
-        assert!(
-            (s.mu_force / exact - 1.0).abs() < 0.03,
-            "µ_force {} vs {exact}",
-            s.mu_force
+        reference.check(
+            &format!("full_contact/mu_force/v={speed_mm_s}"),
+            s.mu_force / exact - 1.0,
         );
-        assert!((s.mu_energy / s.mu_force - 1.0).abs() < 0.03);
-        assert!(s.energy_balance_error.abs() < 0.01);
+        reference.check(
+            &format!("full_contact/mu_energy_vs_force/v={speed_mm_s}"),
+            s.mu_energy / s.mu_force - 1.0,
+        );
+        reference.check(
+            &format!("full_contact/energy_balance/v={speed_mm_s}"),
+            s.energy_balance_error,
+        );
         assert!(s.steady);
     }
 }
@@ -82,14 +95,16 @@ fn elastic_frictionless_sliding_has_no_friction() {
         "surface=Sine(wavelength_um: 100.0, amplitude_um: 2.0)".into(),
         "loading.pressure_mpa=0.3".into(),
     ]);
+    let reference = reference("sliding");
     let s = sliding(&r);
     println!(
-        "elastic: µ_force {:.3e}, µ_energy {:.3e}, contact fraction {:.3}",
-        s.mu_force, s.mu_energy, r.summary.contact_fraction
+        "elastic: µ_force {:.3e}, µ_energy {:.3e}, contact fraction {:.3}, balance {:.3e}",
+        s.mu_force, s.mu_energy, r.summary.contact_fraction, s.energy_balance_error
     );
     assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
-    assert!(s.mu_force.abs() < 1e-3 && s.mu_energy.abs() < 1e-3);
-    assert!(s.energy_balance_error.abs() < 0.01);
+    reference.check("elastic/mu_force", s.mu_force);
+    reference.check("elastic/mu_energy", s.mu_energy);
+    reference.check("elastic/energy_balance", s.energy_balance_error);
 }
 
 /// Surface B's steep, short sine (λ = 11.11 µm, kA = 0.57) with a slide increment of one face
@@ -116,12 +131,18 @@ fn run_steep_elastic(extra: &[String]) -> RunResult {
 
 #[test]
 fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
+    let reference = reference("sliding");
     let spacing = STEEP_SPACING;
     let r = run_steep_elastic(&[format!("loading.slide_increment_um={spacing}")]);
     let s = sliding(&r);
     println!(
-        "steep elastic: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, contact fraction {:.3}",
-        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, r.summary.contact_fraction
+        "steep elastic: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, µ_energy {:.2e}, contact fraction {:.3}",
+        s.sliding_steps,
+        s.slide_increment_um,
+        s.sliding_newton_iterations,
+        s.mu_force,
+        s.mu_energy,
+        r.summary.contact_fraction
     );
     assert!((s.slide_increment_um / spacing - 1.0).abs() < 1e-9);
     assert!(r.summary.contact_fraction < 0.6, "partial contact expected");
@@ -129,7 +150,7 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
         s.sliding_newton_iterations <= s.sliding_steps + 2,
         "one iteration per step"
     );
-    assert!(s.mu_force.abs() < 1e-3);
+    reference.check("steep_elastic/whole_spacing/mu_force", s.mu_force);
 }
 
 /// The same steep sine with the default increment, λ/50 = 0.22 µm, which is below one face
@@ -137,16 +158,18 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
 /// across the contact edges, and the run must still converge and find no friction.
 #[test]
 fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
+    let reference = reference("sliding");
     let spacing = STEEP_SPACING;
     let r = run_steep_elastic(&[]);
     let s = sliding(&r);
     println!(
-        "steep elastic, default increment: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, balance {:.2e}",
-        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, s.energy_balance_error
+        "steep elastic, default increment: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, µ_energy {:.2e}, balance {:.2e}",
+        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, s.mu_energy, s.energy_balance_error
     );
     assert!((s.slide_increment_um / (0.5 * spacing) - 1.0).abs() < 1e-9);
-    assert!(s.mu_force.abs() < 1e-3 && s.mu_energy.abs() < 1e-3);
-    assert!(s.energy_balance_error.abs() < 1e-3);
+    reference.check("steep_elastic/half_spacing/mu_force", s.mu_force);
+    reference.check("steep_elastic/half_spacing/mu_energy", s.mu_energy);
+    reference.check("steep_elastic/half_spacing/energy_balance", s.energy_balance_error);
 }
 
 /// A given `acceleration_time_s` is honoured (the default ramp slides one period): the
@@ -160,6 +183,7 @@ fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
 /// the dissipation (DESIGN §2) this run's balance was −1.29 %.
 #[test]
 fn finite_strain_viscoelastic_sliding_balances_energy() {
+    let reference = reference("sliding");
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper/B_25C_joint40.ron");
     let r = Simulation::new(Scene::load(&path, &[]).unwrap())
         .unwrap()
@@ -178,8 +202,8 @@ fn finite_strain_viscoelastic_sliding_balances_energy() {
         s.steady
     );
     assert!(s.steady && s.mu_force > 0.02, "µ_force {}", s.mu_force);
-    assert!(s.energy_balance_error.abs() < 0.005);
-    assert!((s.mu_energy / s.mu_force - 1.0).abs() < 0.03);
+    reference.check("finite_strain_B25/energy_balance", s.energy_balance_error);
+    reference.check("finite_strain_B25/mu_energy_vs_force", s.mu_energy / s.mu_force - 1.0);
     // The contact (a fifth of the 11.11 µm period at this mesh) is crossed in about 19 steps
     // of 0.12 µm.
     assert!(
@@ -209,7 +233,7 @@ fn a_coarse_increment_over_a_narrow_contact_is_flagged() {
     assert!(r.summary.contact_patches == 1 && width < 40.0, "contact {width} µm");
     assert!((s.steps_per_contact - width / 4.0).abs() < 1e-9 * width);
     let resolving = s.resolving_increment().expect("fewer than 12 steps a crossing");
-    assert!((resolving - width / 12.0).abs() < 1e-9 * width);
+    assert!((resolving - width / MIN_STEPS_PER_CONTACT).abs() < 1e-9 * width);
 }
 
 #[test]
@@ -258,11 +282,12 @@ fn quarter_period_phase_shift_changes_nothing() {
     ]);
     let (ma, mb) = (sliding(&a).mu_force, sliding(&b).mu_force);
     println!("phase 0: µ {ma:.5e}; phase π/2: µ {mb:.5e}");
-    assert!((ma / mb - 1.0).abs() < 0.01);
+    reference("sliding").check("phase_shift/mu_force", ma / mb - 1.0);
 }
 
 #[test]
 fn spectral_and_fe_agree_on_small_amplitude_partial_contact() {
+    let reference = reference("sliding");
     let amplitude = 0.2; // kA = 0.0126: strains ≈ 1 %
     for speed_mm_s in [3.0, 10.0, 30.0] {
         let extra = [
@@ -287,11 +312,9 @@ fn spectral_and_fe_agree_on_small_amplitude_partial_contact() {
             s.mu_force, fe.summary.contact_fraction, sp.mu_spectral, sp.contact_fraction
         );
         assert!(fe.summary.contact_fraction < 0.95, "partial contact expected");
-        assert!(
-            (s.mu_force / sp.mu_spectral - 1.0).abs() < 0.05,
-            "FE {} vs spectral {}",
-            s.mu_force,
-            sp.mu_spectral
+        reference.check(
+            &format!("spectral_vs_fe/mu/v={speed_mm_s}"),
+            s.mu_force / sp.mu_spectral - 1.0,
         );
     }
 }
@@ -305,9 +328,10 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
         "contact=Penalty(interface_friction: 0.3)".into(),
         "loading.max_periods=3".into(),
     ]);
+    let reference = reference("sliding");
     let s = sliding(&r);
     println!(
-        "flat, µ_interface 0.3: µ_force {:.5}, µ_energy {:.5}, ALLFD {:.4e}, balance {:+.4} %, solver {}",
+        "flat, µ_interface 0.3: µ_force {:.8}, µ_energy {:.8}, ALLFD {:.4e}, balance {:+.4} %, solver {}",
         s.mu_force,
         s.mu_energy,
         s.allfd,
@@ -315,8 +339,10 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
         r.summary.model.solver
     );
     assert_eq!(r.summary.model.solver, "faer-lu");
-    assert!((s.mu_force / 0.3 - 1.0).abs() < 0.01 && (s.mu_energy / 0.3 - 1.0).abs() < 0.01);
-    assert!(s.allfd > 0.0 && s.energy_balance_error.abs() < 0.01);
+    reference.check("coulomb_flat/mu_force", s.mu_force / 0.3 - 1.0);
+    reference.check("coulomb_flat/mu_energy", s.mu_energy / 0.3 - 1.0);
+    assert!(s.allfd > 0.0);
+    reference.check("coulomb_flat/energy_balance", s.energy_balance_error);
 }
 
 /// Coulomb interface on a curved surface: an elastic rubber in partial contact with a sine
@@ -330,6 +356,7 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
 #[test]
 fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
     use fe_core::RoughSurface;
+    let reference = reference("sliding");
     let (lambda, amplitude, mu_interface) = (100.0, 2.0, 0.1);
     for law in ["Penalty", "AugmentedLagrange"] {
         let r = run(&[
@@ -364,16 +391,82 @@ fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
         );
         assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
         assert!(expected > 1.003 * mu_interface, "the slope must matter here");
-        assert!(
-            (s.mu_force / expected - 1.0).abs() < 0.002,
-            "{law}: µ_force {}",
-            s.mu_force
+        reference.check(&format!("coulomb_sine/{law}/mu_force"), s.mu_force / expected - 1.0);
+        reference.check(&format!("coulomb_sine/{law}/mu_energy"), s.mu_energy / expected - 1.0);
+        assert!(s.steady);
+        reference.check(&format!("coulomb_sine/{law}/energy_balance"), s.energy_balance_error);
+    }
+}
+
+/// The slide-increment ladder behind `MIN_STEPS_PER_CONTACT` (tests/reference/slide_increment.json,
+/// surface A at −35 °C, mesh 0.5 µm): the threshold in the code is the one the ladder records,
+/// the rungs with fewer steps a crossing fall short of the spectral estimate by more than the
+/// ladder's tolerance and the rungs with at least as many meet it. Reads the recorded ladder
+/// only (no FE); `slide_increment_ladder_reproduces` re-runs it.
+#[test]
+fn min_steps_per_contact_separates_the_slide_increment_ladder() {
+    let reference = reference("slide_increment");
+    let ladder = reference.entry("A_m35C/ladder");
+    assert_eq!(
+        ladder["threshold_steps_per_contact"].as_f64(),
+        Some(MIN_STEPS_PER_CONTACT),
+        "the threshold in the code is not the ladder's"
+    );
+    let spectral = ladder["spectral_mu"].as_f64().unwrap();
+    let tol = reference.tolerance("A_m35C/resolved_vs_spectral");
+    let (mut below, mut above) = (0, 0);
+    for rung in ladder["source"]["ladder"].as_array().unwrap() {
+        let (steps, mu) = (
+            rung["steps_per_contact"].as_f64().unwrap(),
+            rung["mu_force"].as_f64().unwrap(),
         );
-        assert!(
-            (s.mu_energy / expected - 1.0).abs() < 0.002,
-            "{law}: µ_energy {}",
-            s.mu_energy
+        let deficit = mu / spectral - 1.0;
+        println!(
+            "{steps:5.1} steps a crossing: µ_force {mu:.5}, {:+.2} % from the spectral estimate",
+            100.0 * deficit
         );
-        assert!(s.steady && s.energy_balance_error.abs() < 0.005);
+        if steps < MIN_STEPS_PER_CONTACT {
+            assert!(
+                deficit < -tol,
+                "{steps} steps should be flagged as under-resolved: {deficit}"
+            );
+            below += 1;
+        } else {
+            assert!(deficit.abs() < tol, "{steps} steps: {deficit} from the spectral µ");
+            above += 1;
+        }
+    }
+    assert!(below > 0 && above > 1, "the ladder must bracket the threshold");
+}
+
+/// Re-runs the ladder of tests/reference/slide_increment.json (A at −35 °C, mesh 0.5 µm, slide
+/// increments 2, 0.5 and 0.25 µm; about 3 minutes) and compares µ_force and the steps a
+/// crossing with the recorded rungs.
+#[test]
+#[ignore = "the ladder takes minutes: cargo test -p hysfric-verification --test sliding -- --ignored --nocapture slide_increment_ladder"]
+fn slide_increment_ladder_reproduces() {
+    let reference = reference("slide_increment");
+    let ladder = reference.entry("A_m35C/ladder");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper/A_m35C_joint40.ron");
+    for rung in ladder["source"]["ladder"].as_array().unwrap() {
+        let inc = rung["slide_increment_um"].as_f64().unwrap();
+        let overrides = [
+            "mesh.contact_size_um=0.5".to_string(),
+            format!("loading.slide_increment_um={inc}"),
+        ];
+        let r = Simulation::new(Scene::load(&path, &overrides).unwrap())
+            .unwrap()
+            .run()
+            .unwrap();
+        let s = sliding(&r);
+        println!(
+            "{inc} µm: µ_force {:.5} in {:.2} steps a crossing",
+            s.mu_force, s.steps_per_contact
+        );
+        reference.check(
+            &format!("A_m35C/reproduce/{inc}"),
+            s.mu_force / rung["mu_force"].as_f64().unwrap() - 1.0,
+        );
+        assert!((s.steps_per_contact - rung["steps_per_contact"].as_f64().unwrap()).abs() < 0.05);
     }
 }

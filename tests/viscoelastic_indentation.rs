@@ -1,11 +1,15 @@
 //! The viscoelastic law inside the FE: an indentation much slower than every relaxation time
 //! gives the relaxed (e∞ W0) contact, a much faster one the instantaneous (W0) contact.
+//!
+//! The measured differences and the tolerances asserted are in
+//! tests/reference/viscoelastic_indentation.json.
 
 mod common;
 use common::*;
 
 #[test]
 fn slow_and_fast_indentation_give_relaxed_and_glassy_contact() {
+    let reference = reference("viscoelastic_indentation");
     let (g, k) = (YOUNGS / (2.0 * (1.0 + POISSON)), YOUNGS / (3.0 * (1.0 - 2.0 * POISSON)));
     let e = 0.9;
     let visco = format!(
@@ -26,8 +30,8 @@ fn slow_and_fast_indentation_give_relaxed_and_glassy_contact() {
         r.summary.contact_fraction,
         gl.summary.contact_fraction,
     );
-    println!("contact fraction: slow {fs:.5} vs relaxed {fr:.5}; fast {ff:.5} vs glassy {fg:.5}");
-    assert!((fs - fr).abs() < 2e-3 * fr, "slow {fs} vs relaxed {fr}");
-    assert!((ff - fg).abs() < 2e-3 * fg, "fast {ff} vs glassy {fg}");
+    println!("contact fraction: slow {fs:.7} vs relaxed {fr:.7}; fast {ff:.7} vs glassy {fg:.7}");
+    reference.check("slow_vs_relaxed/contact_fraction", fs / fr - 1.0);
+    reference.check("fast_vs_glassy/contact_fraction", ff / fg - 1.0);
     assert!(fr > 1.5 * fg, "the relaxed rubber should take a larger contact");
 }

@@ -48,3 +48,171 @@ pub fn westergaard_errors(ratio: f64, r: &RunResult) -> (f64, f64) {
     }
     ((a_fe - a_ex) / a_ex, (num / den).sqrt())
 }
+
+// ---------------------------------------------------------------------------------------------
+// Verification references: tests/reference/<name>.json.
+//
+// Each file names the test target and the command that reproduces its numbers, and holds a list
+// of entries. An entry says what is compared (`compares`), where the reference comes from
+// (`source.kind`: "closed form" with `formula` and `citation`, "independent computation" with
+// `method`, or "refinement ladder" with `ladder`), the reference value or formula
+// (`reference`), the error the current code gives (`measured`) and the tolerance the test
+// asserts (`tolerance`). The tests take their tolerances from here, never from a literal.
+//
+// The loader checks every entry: the recorded measurement passes its own tolerance, and the
+// tolerance is at most 3× the measurement (about 2×, rounded up to a clean number), except
+// where `bound` says "round-off" (an exact zero: the tolerance is then ≤ 1e-11), "reproduction"
+// (a recorded run re-run: ≤ 1e-6), or
+// "qualitative" (a property such as "the error falls") or "documentary" (a recorded number no
+// test asserts, e.g. a rung of a ladder too slow to re-run), both with `tolerance: null`.
+
+use serde_json::Value;
+
+/// The three kinds of reference the issue "Tests that say what they know" allows.
+pub const SOURCE_KINDS: [&str; 3] = ["closed form", "independent computation", "refinement ladder"];
+
+/// Largest tolerance / measured ratio a reference may record (the target is 2×).
+pub const MAX_TOLERANCE_OVER_MEASURED: f64 = 3.0;
+
+/// A loaded and checked `tests/reference/<name>.json`.
+pub struct Reference {
+    pub name: String,
+    pub doc: Value,
+}
+
+/// Loads `tests/reference/<name>.json` and checks its entries (panics on a malformed file).
+pub fn reference(name: &str) -> Reference {
+    let path = format!("{}/tests/reference/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let doc: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let r = Reference {
+        name: name.to_string(),
+        doc,
+    };
+    r.validate();
+    r
+}
+
+impl Reference {
+    fn entries(&self) -> &Vec<Value> {
+        self.doc["entries"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{}: no `entries` array", self.name))
+    }
+
+    fn validate(&self) {
+        for key in ["title", "test", "command"] {
+            assert!(self.doc[key].is_string(), "{}: top-level `{key}` missing", self.name);
+        }
+        let mut ids = std::collections::HashSet::new();
+        for e in self.entries() {
+            let id = e["id"]
+                .as_str()
+                .unwrap_or_else(|| panic!("{}: an entry without `id`", self.name));
+            assert!(ids.insert(id), "{}: duplicate id {id}", self.name);
+            let at = format!("{}.json, {id}", self.name);
+            assert!(e["compares"].is_string(), "{at}: `compares` missing");
+            assert!(!e["reference"].is_null(), "{at}: `reference` missing");
+            assert!(
+                e["command"].is_string() || self.doc["command"].is_string(),
+                "{at}: no reproducing command"
+            );
+            let kind = e["source"]["kind"]
+                .as_str()
+                .unwrap_or_else(|| panic!("{at}: `source.kind` missing"));
+            assert!(
+                SOURCE_KINDS.contains(&kind),
+                "{at}: source kind {kind:?} not one of {SOURCE_KINDS:?}"
+            );
+            let need: &[&str] = match kind {
+                "closed form" => &["formula", "citation"],
+                "independent computation" => &["method"],
+                _ => &["ladder"],
+            };
+            for k in need {
+                assert!(!e["source"][*k].is_null(), "{at}: a {kind} source needs `{k}`");
+            }
+            assert!(!e["measured"].is_null(), "{at}: `measured` missing");
+            let bound = e["bound"].as_str().unwrap_or("2x measured");
+            match bound {
+                // A property (qualitative) or a recorded number no test asserts (documentary).
+                "qualitative" | "documentary" => {
+                    assert!(e["tolerance"].is_null(), "{at}: a {bound} entry has no tolerance")
+                }
+                // Re-running a recorded run (a ladder rung): solver precision, not an error.
+                "reproduction" => {
+                    let tol = self.tolerance(id);
+                    assert!(
+                        tol <= 1e-6,
+                        "{at}: a reproduction tolerance {tol} is not a reproduction"
+                    );
+                }
+                "round-off" => {
+                    let tol = self.tolerance(id);
+                    let m = e["measured"]
+                        .as_f64()
+                        .unwrap_or_else(|| panic!("{at}: `measured` must be a number"));
+                    assert!(tol <= 1e-11, "{at}: a round-off tolerance {tol} is not round-off");
+                    assert!(m.abs() < tol, "{at}: recorded {m} fails its own tolerance {tol}");
+                }
+                "2x measured" => {
+                    let tol = self.tolerance(id);
+                    let m = e["measured"]
+                        .as_f64()
+                        .unwrap_or_else(|| panic!("{at}: `measured` must be a number"));
+                    assert!(m.abs() < tol, "{at}: recorded {m} fails its own tolerance {tol}");
+                    assert!(
+                        tol <= MAX_TOLERANCE_OVER_MEASURED * m.abs(),
+                        "{at}: tolerance {tol} is more than {MAX_TOLERANCE_OVER_MEASURED}× the measured {m}"
+                    );
+                }
+                other => panic!("{at}: unknown bound {other:?}"),
+            }
+        }
+    }
+
+    /// The entry `id`.
+    pub fn entry(&self, id: &str) -> &Value {
+        self.entries()
+            .iter()
+            .find(|e| e["id"] == id)
+            .unwrap_or_else(|| panic!("{}.json has no entry {id}", self.name))
+    }
+
+    /// The tolerance an assert on `id` uses.
+    pub fn tolerance(&self, id: &str) -> f64 {
+        self.entry(id)["tolerance"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{}.json, {id}: `tolerance` must be a number", self.name))
+    }
+
+    /// The recorded measurement of `id`.
+    pub fn measured(&self, id: &str) -> f64 {
+        self.entry(id)["measured"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{}.json, {id}: `measured` must be a number", self.name))
+    }
+
+    /// A numeric field of entry `id`.
+    pub fn number(&self, id: &str, key: &str) -> f64 {
+        self.entry(id)[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{}.json, {id}: `{key}` must be a number", self.name))
+    }
+
+    /// Asserts |`error`| < tolerance of `id`, printing the error beside the recorded one.
+    pub fn check(&self, id: &str, error: f64) {
+        let (tol, rec) = (self.tolerance(id), self.measured(id));
+        println!(
+            "  [{}] {id}: error {error:+.3e} (recorded {rec:+.3e}), tolerance {tol:.2e}",
+            self.name
+        );
+        assert!(
+            error.abs() < tol,
+            "{}.json, {id}: |error| {:.3e} ≥ tolerance {tol:.2e} (recorded {rec:+.3e}): {}",
+            self.name,
+            error.abs(),
+            self.entry(id)["compares"].as_str().unwrap_or("")
+        );
+    }
+}
