@@ -387,7 +387,8 @@ mod tests {
                 assert!(sol.mu.abs() < 1e-10, "elastic µ = {}", sol.mu);
             }
             println!("p/p* = {ratio}: half-width errors {errs:?}");
-            assert!(errs[3] < 0.005, "{errs:?}");
+            // Measured at N = 4096: 2.1e−4, 9.7e−5, 1.0e−5; asserted at 4.5e−4.
+            assert!(errs[3] < 4.5e-4, "{errs:?}");
             assert!(errs[3] < errs[0], "{errs:?}");
         }
     }
@@ -418,8 +419,14 @@ mod tests {
             )
             .unwrap();
             assert!(sol.pressure.iter().all(|&p| p > 0.0), "contact must stay closed");
-            println!("v = {speed} µm/s: µ = {:.6e}, exact {:.6e}", sol.mu, exact);
-            assert!((sol.mu / exact - 1.0).abs() < 5e-3, "{} vs {exact}", sol.mu);
+            println!(
+                "v = {speed} µm/s: µ = {:.6e}, exact {:.6e}, relative error {:.2e}",
+                sol.mu,
+                exact,
+                sol.mu / exact - 1.0
+            );
+            // Measured: 2.2e−10, 6.7e−12, 4.4e−12; asserted at 5e−10.
+            assert!((sol.mu / exact - 1.0).abs() < 5e-10, "{} vs {exact}", sol.mu);
             // Reversing the speed reverses the friction force.
             let back = solve_spectral(
                 &surf,
