@@ -3,10 +3,14 @@
 # B_25C_joint40 at their own resolution, with the given hysfric binary, one summary per scene
 # in OUT/. Compare two such directories with scripts/compare-summaries.py.
 #
-#   scripts/regress-scenes.sh target/release/hysfric out/regress-before
+#   scripts/regress-scenes.sh target/release/hysfric out/regress-before [PATTERN]
+#
+# PATTERN (a shell glob, default *) limits the paper scenes run, e.g. 'A_*' or 'B_*'; the
+# default, Westergaard and full-resolution runs come with the default pattern only.
 set -euo pipefail
 bin=$(realpath "$1")
 out=$2
+pattern=${3:-*}
 cd "$(dirname "$0")/.."
 mkdir -p "$out"
 run() { # name scene [--set …]
@@ -18,10 +22,14 @@ run() { # name scene [--set …]
         echo "FAIL $name (rc $?)"
     fi
 }
-run default scenes/default.ron --set mesh.contact_size_um=1.0
-run westergaard scenes/verification/westergaard.ron
-for scene in scenes/paper/*.ron; do
+if [ "$pattern" = "*" ]; then
+    run default scenes/default.ron --set mesh.contact_size_um=1.0
+    run westergaard scenes/verification/westergaard.ron
+fi
+for scene in scenes/paper/$pattern.ron; do
     run "preview_$(basename "$scene" .ron)" "$scene" --set mesh.contact_size_um=1.0
 done
-run full_A_25C_joint40 scenes/paper/A_25C_joint40.ron
-run full_B_25C_joint40 scenes/paper/B_25C_joint40.ron
+if [ "$pattern" = "*" ]; then
+    run full_A_25C_joint40 scenes/paper/A_25C_joint40.ron
+    run full_B_25C_joint40 scenes/paper/B_25C_joint40.ron
+fi

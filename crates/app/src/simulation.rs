@@ -283,10 +283,53 @@ impl Simulation {
     }
 }
 
-/// The mean slide increment actually used over the last whole period, µm: the period over the
-/// steps in it (cut-backs make it smaller than the requested one); `None` when the record is
-/// shorter than a period.
+/// The mean slide increment actually used over the last whole period, µm: the distance of the
+/// steps that end in it (the first of which may start before it) over their number (cut-backs
+/// make it smaller than the requested one); `None` when the record is shorter than a period.
 fn used_increment(history: &SlidingHistory) -> Option<f64> {
-    let steps = history.last_period()?.len().checked_sub(1).filter(|&n| n > 0)?;
-    Some(history.period_um / steps as f64)
+    let samples = &history.samples;
+    let last = samples.last()?;
+    let start = last.slide_um - history.period_um;
+    let k = samples.iter().rposition(|s| s.slide_um <= start + 1e-9)?;
+    let steps = samples.len() - 1 - k;
+    (steps > 0).then(|| (last.slide_um - samples[k].slide_um) / steps as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fe_core::SlidingSample;
+
+    fn history(steps: &[f64], period: f64) -> SlidingHistory {
+        let mut slid = 0.0;
+        let mut samples = vec![SlidingSample::default()];
+        for ds in steps {
+            slid += ds;
+            samples.push(SlidingSample {
+                slide_um: slid,
+                ..SlidingSample::default()
+            });
+        }
+        SlidingHistory {
+            period_um: period,
+            samples,
+        }
+    }
+
+    /// A period that is not a whole number of increments (11.11 µm in 1.932 µm steps, 5.75 a
+    /// period) reports the increment itself; a cut-back in the last period lowers the mean.
+    #[test]
+    fn used_increment_is_the_mean_step_of_the_last_period() {
+        let ds = 1.932;
+        let h = history(&[ds; 20], 11.11);
+        assert!((used_increment(&h).unwrap() - ds).abs() < 1e-12);
+        let mut steps = vec![ds; 20];
+        steps.extend([0.5 * ds, 0.5 * ds, ds, ds, ds, ds]);
+        let mean = used_increment(&history(&steps, 11.11)).unwrap();
+        assert!(mean < ds && mean > 0.8 * ds, "{mean}");
+        assert!(
+            used_increment(&history(&[ds; 3], 11.11)).is_none(),
+            "shorter than a period"
+        );
+    }
 }

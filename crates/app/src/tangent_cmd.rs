@@ -11,7 +11,8 @@ use crate::simulation::Simulation;
 use crate::wiring;
 
 /// Relative error above which the tangent is reported inconsistent: a consistent tangent
-/// gives 1e−10…1e−9 at the best step (tests/tangent.rs); a missing Coulomb term gave 1e−6.
+/// gives 1e−10…1e−9 at the best step (tests/tangent.rs); a missing Coulomb term gave
+/// 3.4e−7…1.1e−6.
 pub const TANGENT_TOLERANCE: f64 = 1e-7;
 
 impl Simulation {

@@ -32,6 +32,13 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
             "loading.speed_mm_s must be zero or positive, got {v}"
         )));
     }
+    if matches!(scene.numerics.solver, SolverSpec::SprsPcg { .. }) && scene.contact.interface_friction() > 0.0 {
+        return Err(AppError::Invalid(
+            "numerics.solver = SprsPcg (conjugate gradients) needs a symmetric tangent, and the Coulomb interface \
+             (contact interface_friction > 0) makes it non-symmetric: use solver FaerLdlt (LU is then chosen)"
+                .into(),
+        ));
+    }
     if let Some(ds) = scene.loading.slide_increment_um {
         if !(ds.is_finite() && ds > 0.0) {
             return Err(AppError::Invalid(format!(

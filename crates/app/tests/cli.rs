@@ -141,6 +141,7 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
         (vec![write("coarse.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), mesh: (contact_size_um: 20.0))"))], "elements over the shortest wavelength"),
         (vec![write("pressure.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), loading: (pressure_mpa: 0.0))"))], "pressure_mpa must be positive"),
         (vec![write("incommensurate.ron", "Scene(surface: Superposed([(wavelength_um: 100.0, amplitude_um: 4.0), (wavelength_um: 70.7107, amplitude_um: 1.0)]), material: Elastic(youngs_mpa: 10.0, poisson: 0.49))")], "not commensurate"),
+        (vec![write("pcg_coulomb.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), contact: Penalty(interface_friction: 0.1), numerics: (solver: SprsPcg(tolerance: 1e-10, max_iterations: 1000)))"))], "needs a symmetric tangent"),
         (vec!["missing.ron".to_string()], "missing.ron"),
         (vec![write("ok.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49))")), "--set".into(), "loading.pressure_mpa".into()], "expected key.path=value"),
     ];

@@ -45,10 +45,6 @@ impl ContactLaw for AugmentedLagrange {
         self.friction
     }
 
-    fn tangential_stiffness(&self) -> f64 {
-        self.stiffness
-    }
-
     fn tangential(&self, slip: f64, pressure: f64) -> Option<TangentialResponse> {
         (self.friction > 0.0).then(|| crate::coulomb::return_mapping(slip, pressure, self.friction, self.stiffness))
     }

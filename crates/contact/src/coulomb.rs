@@ -16,14 +16,17 @@ pub fn return_mapping(slip: f64, pressure: f64, mu: f64, stiffness: f64) -> Tang
             slip_stiffness: -stiffness,
             pressure_factor: 0.0,
             sticks: true,
+            elastic_slip: slip,
         }
     } else {
         let sign = trial.signum();
+        let traction = sign * limit;
         TangentialResponse {
-            traction: sign * limit,
+            traction,
             slip_stiffness: 0.0,
             pressure_factor: sign * mu,
             sticks: false,
+            elastic_slip: -traction / stiffness,
         }
     }
 }
@@ -40,6 +43,11 @@ mod tests {
         // Slip: the traction is µp against the slip, its derivative in p is ∓µ.
         let s = return_mapping(1e-2, 2.0, 0.3, 100.0);
         assert!(!s.sticks && (s.traction + 0.6).abs() < 1e-15 && s.pressure_factor == -0.3);
+        // The stick point follows: the elastic part of the slip carries the limit traction.
+        assert!(
+            (s.elastic_slip - 6e-3).abs() < 1e-15
+                && (return_mapping(s.elastic_slip, 2.0, 0.3, 100.0).traction - s.traction).abs() < 1e-15
+        );
         let s = return_mapping(-1e-2, 2.0, 0.3, 100.0);
         assert!((s.traction - 0.6).abs() < 1e-15 && s.slip_stiffness == 0.0);
     }

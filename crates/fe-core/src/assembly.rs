@@ -28,6 +28,11 @@ impl CellModel {
             energies,
         };
         let slot = state.history_slot;
+        debug_assert_eq!(
+            state.history_committed.len(),
+            slot * self.geometry.len(),
+            "a state of another model"
+        );
         let hl = self.history_len;
         let (law, vol) = (self.law.as_ref(), self.volumetric);
         let outputs: Vec<Result<ElementOutput, FeError>> = self

@@ -37,8 +37,8 @@ pub struct ContactNode {
     pub tributary: f64,
 }
 
-/// A face node's contact state, its 2×2 tangent (row-major; non-symmetric for a slipping
-/// Coulomb interface) and its trial stick point.
+/// A face node's contact state, its 2×2 tangent (row-major; non-symmetric with a Coulomb
+/// interface, sticking or slipping) and its trial stick point.
 struct NodeResponse {
     node: ContactNode,
     tangent: [f64; 4],
@@ -50,8 +50,7 @@ impl CellModel {
     /// points of `state`.
     fn face_response(&self, state: &CellState, step: &StepLoad, u: &[f64], law: &dyn ContactLaw) -> Vec<NodeResponse> {
         let placement = self.placement(step.shift);
-        let coulomb = step.friction && law.friction_coefficient() > 0.0 && law.tangential_stiffness() > 0.0;
-        let et = law.tangential_stiffness();
+        let coulomb = self.coulomb(step);
         self.mesh
             .bottom
             .iter()
@@ -80,13 +79,12 @@ impl CellModel {
                 let mut stick = coulomb.then_some(xi);
                 if coulomb && resp.pressure > 0.0 {
                     let xi0 = state.stick_points[i].unwrap_or(xi);
-                    let (s1, s2) = (self.surface.slope(xi), self.surface.second_derivative(xi));
+                    let (s1, s2) = (p.slope, p.second_derivative);
                     let arc = (1.0 + s1 * s1).sqrt();
                     if let Some(r) = law.tangential((xi - xi0) * arc, resp.pressure) {
                         // ∂g_t/∂x = c t: the closest point moves by dξ = t·dx/(N(1 − κg)),
                         // and g_t = (ξ − ξ0) N(ξ) with N = √(1 + s'²), N' = s' s''/N.
-                        let kappa = s2 / arc.powi(3);
-                        let c = (1.0 + (xi - xi0) * s1 * s2 / (arc * arc)) / (1.0 - kappa * p.gap);
+                        let c = (1.0 + (xi - xi0) * s1 * s2 / (arc * arc)) * p.closest_point_rate;
                         for a in 0..2 {
                             for b in 0..2 {
                                 // −L t ⊗ ∂t_T/∂x − L t_T ∂t/∂x, with ∂t/∂x = −κ_g n ⊗ t.
@@ -95,7 +93,7 @@ impl CellModel {
                                     + l * r.traction * p.curvature_factor * nv[a] * t[b];
                             }
                         }
-                        stick = Some(if r.sticks { xi0 } else { xi + r.traction / (et * arc) });
+                        stick = Some(if r.sticks { xi0 } else { xi - r.elastic_slip / arc });
                         force[0] += l * r.traction * t[0];
                         force[1] += l * r.traction * t[1];
                     }
@@ -155,7 +153,7 @@ impl CellModel {
     /// the step's friction is off.
     pub fn commit_contact(&self, state: &mut CellState, step: &StepLoad, u: &[f64]) {
         let Some(c) = self.contact.as_deref() else { return };
-        if c.friction_coefficient() <= 0.0 || !step.friction {
+        if !self.coulomb(step) {
             return;
         }
         let mu = c.friction_coefficient();
@@ -166,6 +164,17 @@ impl CellModel {
             }
             state.stick_points[i] = r.stick;
         }
+    }
+
+    /// Whether a Coulomb interface acts in `step`: the contact law has friction and the step
+    /// switches it on.
+    pub fn coulomb(&self, step: &StepLoad) -> bool {
+        step.friction && self.has_interface_friction()
+    }
+
+    /// Whether the contact law has interface friction (µ > 0).
+    pub fn has_interface_friction(&self) -> bool {
+        self.contact.as_ref().is_some_and(|c| c.friction_coefficient() > 0.0)
     }
 
     /// Face nodes in contact whose Coulomb interface slips at `u` under `step` (their stick
@@ -193,11 +202,12 @@ impl CellModel {
     }
 
     /// Contact state of the face nodes in the committed configuration of `state` (its
-    /// displacements and surface position; the interface's friction on).
+    /// displacements, surface position and friction switch).
     pub fn contact_nodes(&self, state: &CellState) -> Vec<ContactNode> {
         let step = StepLoad {
             shift: state.shift,
-            friction: true,
+            load: state.load,
+            friction: state.friction,
             ..StepLoad::default()
         };
         self.contact_nodes_at(state, &step, &state.u)

@@ -29,6 +29,13 @@ pub struct Projection {
     pub curvature_factor: f64,
     /// x of the closest point on the surface (cell frame), µm.
     pub x_surface: f64,
+    /// Surface slope `s'` at the closest point.
+    pub slope: f64,
+    /// Surface second derivative `s''` at the closest point, 1/µm.
+    pub second_derivative: f64,
+    /// `1/(1 − κ g)`: the closest point moves by `dξ = t·dx/(√(1 + s'²)(1 − κ g))` (1 where
+    /// `1 − κ g` vanishes, as for the curvature factor).
+    pub closest_point_rate: f64,
 }
 
 /// Closest-point projection of `(x, y)` (Newton on the stationarity of the squared distance).
@@ -76,13 +83,20 @@ pub fn project(surface: &dyn RoughSurface, placement: Placement, x: f64, y: f64)
     let gap = (x - xi) * normal[0] + (y - h) * normal[1];
     let kappa = d2 / norm.powi(3);
     let denom = 1.0 - kappa * gap;
-    let curvature_factor = if denom.abs() > 1e-12 { -kappa / denom } else { 0.0 };
+    let (curvature_factor, closest_point_rate) = if denom.abs() > 1e-12 {
+        (-kappa / denom, 1.0 / denom)
+    } else {
+        (0.0, 1.0)
+    };
     Projection {
         gap,
         normal,
         tangent,
         curvature_factor,
         x_surface: xi,
+        slope: d1,
+        second_derivative: d2,
+        closest_point_rate,
     }
 }
 

@@ -22,6 +22,10 @@ pub struct TangentialResponse {
     /// Whether the node sticks (its stick point stays); else it slips and the stick point
     /// follows it so that `|traction| = µ p`.
     pub sticks: bool,
+    /// The tangential gap from the stick point after the return mapping, µm: the slip itself
+    /// while sticking, the elastic part `−traction/ε_t` while slipping (the stick point moves
+    /// by the rest).
+    pub elastic_slip: f64,
 }
 
 /// A node-to-rigid-surface contact law: the normal response and, for an interface with
@@ -73,14 +77,10 @@ pub trait ContactLaw: Send + Sync {
     fn friction_coefficient(&self) -> f64 {
         0.0
     }
-    /// Tangential penalty stiffness of the stick state, `ε_t` MPa/µm (per unit length of face):
-    /// a stick point moved by slip `Δg_t` changes the traction by `ε_t Δg_t`.
-    fn tangential_stiffness(&self) -> f64 {
-        0.0
-    }
     /// Tangential response at tangential gap `slip` (µm along the surface, from the node's
     /// committed stick point) under contact pressure `pressure` (MPa, > 0); `None` for a
-    /// frictionless interface (the default).
+    /// frictionless interface (the default). A law with a [`ContactLaw::friction_coefficient`]
+    /// above zero must answer `Some`.
     fn tangential(&self, _slip: f64, _pressure: f64) -> Option<TangentialResponse> {
         None
     }

@@ -88,6 +88,11 @@ pub trait FrictionEstimator {
     fn name(&self) -> &str;
     /// The estimate; `None` when the record does not allow one (e.g. shorter than one period).
     fn estimate(&self, history: &SlidingHistory) -> Option<FrictionEstimate>;
+    /// The coefficient alone (what a steady test needs every period); an estimator whose
+    /// [`FrictionEstimate`] costs more than its µ overrides it.
+    fn mu(&self, history: &SlidingHistory) -> Option<f64> {
+        self.estimate(history).map(|e| e.mu)
+    }
 }
 
 #[cfg(test)]

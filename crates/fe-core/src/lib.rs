@@ -5,7 +5,7 @@
 //! edges (the `hysfric` app).
 //!
 //! The core owns the *ports* (traits) that the adapter crates implement:
-//! [`Constitutive`] (point law, `material` crate), [`ContactLaw`] (normal contact law,
+//! [`Constitutive`] (point law, `material` crate), [`ContactLaw`] (normal and Coulomb contact law,
 //! `contact` crate), [`RoughSurface`] (rigid counter-surface, `surface` crate),
 //! [`LinearSolver`] (its adapters live here in [`solvers`], behind cargo features) and [`FrictionEstimator`]
 //! (`postproc` crate). It never names an adapter of another crate.
@@ -13,7 +13,7 @@
 //! Three layers, one owner each: point laws → element kernel ([`element`]) → global assembly
 //! ([`assembly`] for the elements, [`contact_assembly`] for the contact face, both behind
 //! [`model`]), driven by a small Newton ([`newton`]) and the [`procedures`] (indentation,
-//! transient sliding). The model holds no run state: a procedure owns a [`CellState`] and
+//! transient sliding). The model holds no state of a run: a procedure owns a [`CellState`] and
 //! passes each step's [`StepLoad`].
 //!
 //! Cargo features `faer` and `sprs` (both on by default) build the two `LinearSolver`

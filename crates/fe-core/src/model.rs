@@ -3,7 +3,7 @@
 //!
 //! Residual convention: `R(u) = f_int(u) − f_contact(u) − f_ext`, with `f_ext` the downward
 //! total load `P` on the shared top unknown; the tangent is `∂R/∂u` (symmetric for a
-//! frictionless interface). The element loop lives in [`crate::assembly`], the contact face in
+//! frictionless interface, non-symmetric with a Coulomb one). The element loop lives in [`crate::assembly`], the contact face in
 //! [`crate::contact_assembly`]; the model itself holds no state of a run (see
 //! [`crate::state`]).
 
@@ -82,7 +82,7 @@ pub struct CellModel {
     pub(crate) node_scatter: Vec<Scatter>,
     pub(crate) tributary: Vec<f64>,
     pattern: CscMatrix,
-    /// History values per integration point × 4.
+    /// History values per element (4 integration points × the law's length).
     pub(crate) history_len: usize,
     assembly_seconds: f64,
 }
@@ -167,6 +167,7 @@ impl CellModel {
             u: vec![0.0; self.dofs.n_free],
             shift: 0.0,
             load: 0.0,
+            friction: false,
             multipliers: vec![0.0; n_face],
             stick_points: vec![None; n_face],
             friction_work: 0.0,
@@ -245,13 +246,15 @@ impl CellModel {
 
     /// Accepts `u` as the converged configuration of `step`: the trial history becomes the
     /// committed one, the interface's stick points move and its friction work is booked
-    /// ([`CellModel::commit_contact`]), and the surface position and top load are recorded.
+    /// ([`CellModel::commit_contact`]), and the surface position, top load and friction switch
+    /// are recorded.
     pub fn commit(&self, state: &mut CellState, step: &StepLoad, u: &[f64]) {
         state.commit_history();
         self.commit_contact(state, step, u);
         state.u.copy_from_slice(u);
         state.shift = step.shift;
         state.load = step.load;
+        state.friction = step.friction;
     }
 
     /// Displacement of every node, µm.

@@ -72,12 +72,7 @@ impl NonlinearSystem for CellStep<'_, '_> {
 
     fn has_potential(&self) -> bool {
         // A Coulomb interface has no potential.
-        !(self.load.friction
-            && self
-                .model
-                .contact
-                .as_ref()
-                .is_some_and(|c| c.friction_coefficient() > 0.0))
+        !self.model.coulomb(&self.load)
     }
 
     fn force_controlled(&self, prescribed: &[usize]) -> bool {
@@ -163,6 +158,7 @@ pub fn solve(
     let mut r = vec![0.0; n];
     let mut r_trial = vec![0.0; n];
     let mut du = vec![0.0; n];
+    let mut rhs = vec![0.0; n];
     let mut u_trial = vec![0.0; n];
     let mut stats = Converged::default();
     // Without a potential (a Coulomb interface) there is no energy line search.
@@ -200,7 +196,7 @@ pub fn solve(
         if it == settings.max_iterations {
             break;
         }
-        direction(solver, matrix, &r, prescribed, &mut du, &mut stats)?;
+        direction(solver, matrix, &r, prescribed, &mut du, &mut rhs, &mut stats)?;
         let search = LineSearchRun {
             kind: line_search,
             settings,
@@ -238,23 +234,24 @@ fn direction(
     r: &[f64],
     prescribed: &[usize],
     du: &mut [f64],
+    rhs: &mut [f64],
     stats: &mut Converged,
 ) -> Result<(), FeError> {
     for &p in prescribed {
         matrix.constrain(p);
     }
-    let mut rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+    rhs.iter_mut().zip(r).for_each(|(b, v)| *b = -v);
     for &p in prescribed {
         rhs[p] = 0.0;
     }
     let t0 = Instant::now();
     solver.factorize(matrix)?;
     let t1 = Instant::now();
-    solver.solve(&rhs, du)?;
+    solver.solve(rhs, du)?;
     stats.factorisation_seconds += (t1 - t0).as_secs_f64();
     stats.solve_seconds += t1.elapsed().as_secs_f64();
     if tracing::enabled!(tracing::Level::DEBUG) {
-        let lin = relative_residual(matrix, &rhs, du);
+        let lin = relative_residual(matrix, rhs, du);
         let slope: f64 = r.iter().zip(du.iter()).map(|(a, b)| a * b).sum();
         tracing::debug!(linear_residual = lin, slope, "newton direction");
     }

@@ -1,8 +1,9 @@
 //! What a cell carries from one step to the next ([`CellState`]) and what a step imposes on
 //! it ([`StepLoad`]).
 //!
-//! A [`crate::model::CellModel`] holds only what does not change during a run (mesh, unknowns,
-//! laws, surface, sparsity pattern); procedures own the state and pass each step's loads to
+//! A [`crate::model::CellModel`] holds what does not change during a run (mesh, unknowns,
+//! laws, surface, sparsity pattern; its only mutable parts are the law's per-time-step
+//! factors and the assembly timer); procedures own the state and pass each step's loads to
 //! the model's evaluation, so that two procedures can drive one model without touching its
 //! fields.
 
@@ -16,6 +17,8 @@ pub struct CellState {
     pub shift: f64,
     /// Total downward load on the top at the committed configuration, µm·MPa.
     pub load: f64,
+    /// Whether the Coulomb interface acted in the committed step.
+    pub friction: bool,
     /// Per face node, the augmented-Lagrange multiplier, MPa.
     pub multipliers: Vec<f64>,
     /// Per face node, the committed stick point of the Coulomb interface (x in the surface's
@@ -34,11 +37,6 @@ pub struct CellState {
 }
 
 impl CellState {
-    /// The committed branch history, `4 × history_len` values per element.
-    pub fn history(&self) -> &[f64] {
-        &self.history_committed
-    }
-
     /// Accepts the trial history of the last evaluation as converged.
     pub(crate) fn commit_history(&mut self) {
         self.history_committed.copy_from_slice(&self.history_trial);
@@ -68,7 +66,7 @@ pub struct StepLoad<'a> {
     pub load: f64,
     /// Whether the Coulomb interface acts (the indentation runs frictionless: it imposes no
     /// tangential motion, and stick–slip chatter at the growing contact edge would only stall
-    /// Newton there; sliding switches it on).
+    /// Newton there; sliding switches it on). Off in `StepLoad::default()`.
     pub friction: bool,
     /// Nodal forces on the contact face (µm·MPa), aligned with the mesh's `bottom` nodes (a
     /// test load).

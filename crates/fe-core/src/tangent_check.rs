@@ -4,8 +4,8 @@
 //! `e = ‖(R(u + h d) − R(u − h d))/(2h) − K d‖ / ‖K d‖` for a pseudo-random direction `d`
 //! with `‖d‖∞ = 1` (fixed seed, so a check is repeatable). Central differences are
 //! second-order accurate: `e` falls like h² until round-off (`~ε_mach ‖R‖/(h ‖K d‖)`) takes
-//! over, so a consistent tangent shows `e` of 1e−6 or less at a well-chosen h, and a missing
-//! term shows as an `e` that does not fall with h. A step must not cross a stick/slip or
+//! over, so a consistent tangent shows `e` of 1e−10…1e−9 at a well-chosen h, and a missing
+//! term shows as an `e` that does not fall with h (a missing Coulomb term: 3e−7…1e−6, flat). A step must not cross a stick/slip or
 //! contact/no-contact switch, or the difference measures the jump.
 
 use crate::error::FeError;

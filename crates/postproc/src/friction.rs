@@ -67,6 +67,9 @@ impl FrictionEstimator for ForceEstimator {
             period_to_period_change: change(h, force_mu),
         })
     }
+    fn mu(&self, h: &SlidingHistory) -> Option<f64> {
+        force_mu(h)
+    }
 }
 
 /// Energy friction coefficient.

@@ -142,7 +142,7 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
     );
     let _ = writeln!(
         out,
-        "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps of {:.4} µm, {} Newton iterations (+{} in cut-back attempts)",
+        "energy    W_ext {:.5e} = ALLSE {:.5e} + ALLCD {:.5e} + ALLFD {:.5e} (balance error {:+.3} %); {} sliding steps (the last period's of {:.4} µm on average), {} Newton iterations (+{} in cut-back attempts)",
         sl.external_work,
         sl.allse,
         sl.allcd,

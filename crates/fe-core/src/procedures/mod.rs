@@ -5,8 +5,8 @@
 //! * [`indentation`]: press the cell onto the surface to the mean pressure (direct attempt,
 //!   contact search, load stepping, augmentation).
 //! * [`sliding`]: the transient slide after the indentation (acceleration, constant-speed
-//!   periods until steady), with its [`increment`] control, [`predictor`] and [`staged`]
-//!   solves.
+//!   periods until steady), with its [`increment`] control, the predictor (the field
+//!   translated with the surface) and [`staged`] solves.
 
 pub mod increment;
 pub mod indentation;

@@ -34,7 +34,7 @@ impl Predictor {
             unexplained: None,
             record_is_whole: false,
             carried: vec![0.0; n],
-            coulomb: model.contact.as_ref().is_some_and(|c| c.friction_coefficient() > 0.0),
+            coulomb: model.has_interface_friction(),
         }
     }
 

@@ -357,7 +357,7 @@ impl<'m, 'o> Sliding<'m, 'o> {
     /// is steady (the µ of the last two periods within the tolerance) or at its period limit.
     fn period_ended(&mut self, steady: &dyn FrictionEstimator) -> bool {
         let s = self.settings;
-        let mu = steady.estimate(&self.report.history).map_or(0.0, |e| e.mu);
+        let mu = steady.mu(&self.report.history).unwrap_or(0.0);
         self.report.period_mu.push(mu);
         let k = self.report.period_mu.len();
         tracing::info!(period = k, mu, "sliding period");

@@ -17,15 +17,13 @@ pub use faer_lu::FaerLu;
 #[cfg(feature = "sprs")]
 pub use sprs_pcg::SprsPcg;
 
-pub use crate::linear_solver::relative_residual;
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linear_solver::LinearSolver;
+    use crate::linear_solver::{relative_residual, LinearSolver};
     use crate::sparse::CscMatrix;
 
-    #[allow(dead_code)]
+    #[cfg(any(feature = "faer", feature = "sprs"))]
     /// 1D Laplacian with a Dirichlet-like diagonal shift: SPD, tridiagonal.
     fn laplacian(n: usize, shift: f64) -> CscMatrix {
         let mut pairs = Vec::new();
@@ -50,7 +48,7 @@ mod tests {
         a
     }
 
-    #[allow(dead_code)]
+    #[cfg(any(feature = "faer", feature = "sprs"))]
     fn check_solver(solver: &mut dyn LinearSolver, tol: f64) {
         let n = 200;
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).sin()).collect();
