@@ -19,7 +19,7 @@
 
 use nalgebra::{Matrix2, Matrix4, SMatrix, SVector};
 
-use crate::constitutive::{Constitutive, ConstitutiveError, Kinematics};
+use crate::constitutive::{Constitutive, ConstitutiveError, Kinematics, VolumetricResponse};
 
 /// How the volumetric energy is integrated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -196,6 +196,10 @@ pub fn q4_element(
 }
 
 /// Residual, tangent and energies of one element with precomputed geometry.
+///
+/// Phases: the four Gauss points ([`Evaluation::gauss_point`]: the isochoric part, plus
+/// `U(det F)` under [`Volumetric::Full`]), the element's mean-dilatation volumetric part
+/// ([`Evaluation::mean_dilatation`]), then symmetrisation and the finiteness check.
 #[allow(clippy::too_many_arguments)]
 pub fn q4_element_with(
     geometry: &ElementGeometry,
@@ -207,9 +211,15 @@ pub fn q4_element_with(
     history_new: &mut [f64],
     request: Request,
 ) -> Result<ElementOutput, PointFailure> {
-    let want_tangent = request.tangent;
     let hl = law.history_len();
     let small = law.kinematics() == Kinematics::Small;
+    let eval = Evaluation {
+        law,
+        volumetric,
+        dt,
+        request,
+        small,
+    };
     let mut out = ElementOutput {
         residual: SVector::zeros(),
         tangent: SMatrix::zeros(),
@@ -218,92 +228,188 @@ pub fn q4_element_with(
         potential: 0.0,
     };
     let uv = SVector::<f64, 8>::from_column_slice(u);
-    let coords = &geometry.coords;
-    let volume = geometry.volume;
     for gp in 0..4 {
-        let (b, det0) = (&geometry.b[gp], geometry.det[gp]);
-        let h = b * uv;
-        let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
         let (ho, hn) = (
             &history_old[gp * hl..(gp + 1) * hl],
             &mut history_new[gp * hl..(gp + 1) * hl],
         );
-        let iso = if request.energies {
-            law.isochoric(&f, dt, ho, hn)
-        } else {
-            law.isochoric_stress(&f, dt, ho, hn)
-        }
-        .map_err(|e| (gp, e))?;
-        let mut p = SVector::<f64, 4>::new(
-            iso.stress[(0, 0)],
-            iso.stress[(0, 1)],
-            iso.stress[(1, 0)],
-            iso.stress[(1, 1)],
-        );
-        let mut a = iso.tangent;
+        eval.gauss_point(&mut out, geometry, gp, &uv, ho, hn)?;
+    }
+    if volumetric == Volumetric::MeanDilatation {
+        eval.mean_dilatation(&mut out, geometry, u, &uv)?;
+    }
+    finish(out, request.tangent)
+}
+
+/// What one element evaluation needs besides the geometry, the displacements and the history.
+#[derive(Clone, Copy)]
+struct Evaluation<'a> {
+    law: &'a dyn Constitutive,
+    volumetric: Volumetric,
+    /// Time step, s.
+    dt: f64,
+    request: Request,
+    /// Small kinematics (`θ`, `J` linear in the displacements).
+    small: bool,
+}
+
+impl Evaluation<'_> {
+    /// Adds Gauss point `gp` (unit weight, `det J0` µm²) to `out`: `∫ Bᵀ P` and `∫ Bᵀ A B`, with
+    /// the point's `U(det F)` under [`Volumetric::Full`]; `ho`/`hn` are the point's history.
+    #[inline]
+    fn gauss_point(
+        &self,
+        out: &mut ElementOutput,
+        geometry: &ElementGeometry,
+        gp: usize,
+        uv: &SVector<f64, 8>,
+        ho: &[f64],
+        hn: &mut [f64],
+    ) -> Result<(), PointFailure> {
+        let (b, det0) = (&geometry.b[gp], geometry.det[gp]);
+        let h = b * uv;
+        let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
         let w = det0; // Gauss weights are 1 for the 2×2 rule.
-        out.stored_energy += w * iso.stored_energy;
-        out.dissipation += w * iso.dissipation;
-        out.potential += w * iso.potential;
-        if volumetric == Volumetric::Full {
-            let (j, dj, d2j) = if small {
-                (
-                    1.0 + h[0] + h[3],
-                    SVector::<f64, 4>::new(1.0, 0.0, 0.0, 1.0),
-                    Matrix4::zeros(),
-                )
-            } else {
-                let mut d2 = Matrix4::zeros();
-                d2[(0, 3)] = 1.0;
-                d2[(3, 0)] = 1.0;
-                d2[(1, 2)] = -1.0;
-                d2[(2, 1)] = -1.0;
-                (
-                    f.determinant(),
-                    SVector::<f64, 4>::new(f[(1, 1)], -f[(1, 0)], -f[(0, 1)], f[(0, 0)]),
-                    d2,
-                )
-            };
-            if !small && j <= 0.0 {
-                return Err((gp, ConstitutiveError::InvertedElement { det_f: j }));
-            }
-            let vol = law.volumetric(j);
+        let (mut p, mut a) = self.isochoric_point(out, &f, w, ho, hn).map_err(|e| (gp, e))?;
+        if self.volumetric == Volumetric::Full {
+            let (vol, dj, d2j) = self.volumetric_point(&h, &f).map_err(|e| (gp, e))?;
             out.stored_energy += w * vol.energy;
             out.potential += w * vol.energy;
             p += vol.pressure * dj;
             a += vol.stiffness * dj * dj.transpose() + vol.pressure * d2j;
         }
         out.residual += w * b.transpose() * p;
-        if want_tangent {
+        if self.request.tangent {
             out.tangent += w * b.transpose() * a * b;
         }
+        Ok(())
     }
-    if volumetric == Volumetric::MeanDilatation {
-        let reference_grad = geometry.area_gradient;
-        let (theta, grad, hess) = if small {
-            (1.0 + reference_grad.dot(&uv) / volume, reference_grad, None)
+
+    /// The law's isochoric response at `F`: adds its energies (× `w`, µm²) to `out` and returns
+    /// `vec P` (11, 12, 21, 22; MPa) and `A = ∂P/∂F` (MPa).
+    #[inline]
+    fn isochoric_point(
+        &self,
+        out: &mut ElementOutput,
+        f: &Matrix2<f64>,
+        w: f64,
+        ho: &[f64],
+        hn: &mut [f64],
+    ) -> Result<(SVector<f64, 4>, Matrix4<f64>), ConstitutiveError> {
+        let iso = if self.request.energies {
+            self.law.isochoric(f, self.dt, ho, hn)
         } else {
-            let mut x = *coords;
-            for (n, xn) in x.iter_mut().enumerate() {
-                xn[0] += u[2 * n];
-                xn[1] += u[2 * n + 1];
-            }
-            (shoelace(&x) / volume, area_gradient(&x), Some(area_hessian()))
-        };
-        if !small && theta <= 0.0 {
+            self.law.isochoric_stress(f, self.dt, ho, hn)
+        }?;
+        let p = SVector::<f64, 4>::new(
+            iso.stress[(0, 0)],
+            iso.stress[(0, 1)],
+            iso.stress[(1, 0)],
+            iso.stress[(1, 1)],
+        );
+        out.stored_energy += w * iso.stored_energy;
+        out.dissipation += w * iso.dissipation;
+        out.potential += w * iso.potential;
+        Ok((p, iso.tangent))
+    }
+
+    /// `U(J)` at a Gauss point ([`Volumetric::Full`]) with `∂J/∂F` and `∂²J/∂F²`; `h = vec(F − I)`.
+    #[inline]
+    fn volumetric_point(
+        &self,
+        h: &SVector<f64, 4>,
+        f: &Matrix2<f64>,
+    ) -> Result<(VolumetricResponse, SVector<f64, 4>, Matrix4<f64>), ConstitutiveError> {
+        let (j, dj, d2j) = jacobian_and_derivatives(h, f, self.small);
+        if !self.small && j <= 0.0 {
+            return Err(ConstitutiveError::InvertedElement { det_f: j });
+        }
+        Ok((self.law.volumetric(j), dj, d2j))
+    }
+
+    /// Adds the element's mean-dilatation part `V U(θ)` to `out`: residual `U'(θ) ∂a/∂x`,
+    /// tangent `U''(θ)/V (∂a/∂x)(∂a/∂x)ᵀ + U'(θ) ∂²a/∂x²` (failure reported at point 4).
+    #[inline]
+    fn mean_dilatation(
+        &self,
+        out: &mut ElementOutput,
+        geometry: &ElementGeometry,
+        u: &[f64; 8],
+        uv: &SVector<f64, 8>,
+    ) -> Result<(), PointFailure> {
+        let volume = geometry.volume;
+        let (theta, grad, hess) = dilatation(geometry, u, uv, self.small);
+        if !self.small && theta <= 0.0 {
             return Err((4, ConstitutiveError::InvertedElement { det_f: theta }));
         }
-        let vol = law.volumetric(theta);
+        let vol = self.law.volumetric(theta);
         out.stored_energy += volume * vol.energy;
         out.potential += volume * vol.energy;
         out.residual += vol.pressure * grad;
-        if want_tangent {
+        if self.request.tangent {
             out.tangent += (vol.stiffness / volume) * grad * grad.transpose();
             if let Some(hs) = hess {
                 out.tangent += vol.pressure * hs;
             }
         }
+        Ok(())
     }
+}
+
+/// `J`, `∂J/∂F` and `∂²J/∂F²` (order 11, 12, 21, 22): `det F` at finite strain, `1 + tr(F − I)`
+/// (second derivative zero) under small kinematics.
+#[inline]
+fn jacobian_and_derivatives(
+    h: &SVector<f64, 4>,
+    f: &Matrix2<f64>,
+    small: bool,
+) -> (f64, SVector<f64, 4>, Matrix4<f64>) {
+    if small {
+        (
+            1.0 + h[0] + h[3],
+            SVector::<f64, 4>::new(1.0, 0.0, 0.0, 1.0),
+            Matrix4::zeros(),
+        )
+    } else {
+        let mut d2 = Matrix4::zeros();
+        d2[(0, 3)] = 1.0;
+        d2[(3, 0)] = 1.0;
+        d2[(1, 2)] = -1.0;
+        d2[(2, 1)] = -1.0;
+        (
+            f.determinant(),
+            SVector::<f64, 4>::new(f[(1, 1)], -f[(1, 0)], -f[(0, 1)], f[(0, 0)]),
+            d2,
+        )
+    }
+}
+
+/// The mean dilatation `θ = a(x)/V`, its gradient `∂a/∂x` (µm) and, at finite strain, the
+/// area Hessian; under small kinematics `θ = 1 + (∂a/∂X · u)/V`.
+#[inline]
+fn dilatation(
+    geometry: &ElementGeometry,
+    u: &[f64; 8],
+    uv: &SVector<f64, 8>,
+    small: bool,
+) -> (f64, SVector<f64, 8>, Option<SMatrix<f64, 8, 8>>) {
+    let volume = geometry.volume;
+    let reference_grad = geometry.area_gradient;
+    if small {
+        (1.0 + reference_grad.dot(uv) / volume, reference_grad, None)
+    } else {
+        let mut x = geometry.coords;
+        for (n, xn) in x.iter_mut().enumerate() {
+            xn[0] += u[2 * n];
+            xn[1] += u[2 * n + 1];
+        }
+        (shoelace(&x) / volume, area_gradient(&x), Some(area_hessian()))
+    }
+}
+
+/// Symmetrises the tangent (when computed) and rejects a non-finite residual.
+#[inline]
+fn finish(mut out: ElementOutput, want_tangent: bool) -> Result<ElementOutput, PointFailure> {
     if want_tangent {
         out.tangent = 0.5 * (out.tangent + out.tangent.transpose());
     }
@@ -316,7 +422,7 @@ pub fn q4_element_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::constitutive::{IsochoricResponse, VolumetricResponse};
+    use crate::constitutive::IsochoricResponse;
 
     /// Compressible neo-Hookean test law in invariant form, Finite kinematics.
     struct TestNeoHooke {

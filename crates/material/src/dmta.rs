@@ -48,7 +48,22 @@ fn err(origin: &str, line: usize, what: impl std::fmt::Display) -> MaterialError
     MaterialError::Invalid(format!("{origin}:{line}: {what}"))
 }
 
+/// Column indices of a DMTA file (`temperature` only in isotherm files).
+#[derive(Debug, Clone, Copy)]
+struct Columns {
+    frequency: usize,
+    storage: usize,
+    loss: usize,
+    temperature: Option<usize>,
+}
+
+/// A data row: temperature (°C, isotherm files), the point and its 1-based line number.
+type Row = (Option<f64>, DmtaPoint, usize);
+
 /// Parses DMTA CSV text (`origin` names the file in errors).
+///
+/// Phases: the header's columns, the data rows, then the master curve or the isotherms (one
+/// per temperature, increasing), each checked for increasing frequencies.
 pub fn parse_dmta(text: &str, origin: &str) -> Result<DmtaData, MaterialError> {
     let mut lines = text
         .lines()
@@ -57,92 +72,110 @@ pub fn parse_dmta(text: &str, origin: &str) -> Result<DmtaData, MaterialError> {
     let (hline, header) = lines
         .next()
         .ok_or_else(|| err(origin, 1, "no header line (e.g. frequency_Hz,storage_MPa,loss_MPa)"))?;
-    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-    let col = |name: &str| names.iter().position(|n| n.eq_ignore_ascii_case(name));
-    let (f, e1, e2) = match (col("frequency_Hz"), col("storage_MPa"), col("loss_MPa")) {
-        (Some(f), Some(a), Some(b)) => (f, a, b),
-        _ => {
-            return Err(err(
-                origin,
-                hline + 1,
-                format!(
-                "missing columns: need frequency_Hz, storage_MPa, loss_MPa (and temperature_C for isotherms); found {}",
-                names.join(", ")
-            ),
-            ))
-        }
-    };
-    let t = col("temperature_C");
-    let mut rows: Vec<(Option<f64>, DmtaPoint, usize)> = Vec::new();
-    for (i, line) in lines {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let get = |c: usize, name: &str| -> Result<f64, MaterialError> {
-            let cell = cells
-                .get(c)
-                .ok_or_else(|| err(origin, i + 1, format!("missing value for {name}")))?;
-            cell.parse::<f64>()
-                .map_err(|_| err(origin, i + 1, format!("{name} '{cell}' is not a number")))
-        };
-        let p = DmtaPoint {
-            frequency_hz: get(f, "frequency_Hz")?,
-            storage_mpa: get(e1, "storage_MPa")?,
-            loss_mpa: get(e2, "loss_MPa")?,
-        };
-        for (name, v) in [
-            ("frequency_Hz", p.frequency_hz),
-            ("storage_MPa", p.storage_mpa),
-            ("loss_MPa", p.loss_mpa),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(err(origin, i + 1, format!("{name} must be positive, got {v}")));
-            }
-        }
-        let temp = match t {
-            Some(c) => Some(get(c, "temperature_C")?),
-            None => None,
-        };
-        rows.push((temp, p, i + 1));
-    }
+    let cols = parse_header(header, origin, hline + 1)?;
+    let rows = lines
+        .map(|(i, line)| parse_row(line, i + 1, &cols, origin))
+        .collect::<Result<Vec<Row>, MaterialError>>()?;
     if rows.is_empty() {
         return Err(err(origin, hline + 1, "no data rows"));
     }
-    let check_sorted = |pts: &[(DmtaPoint, usize)]| -> Result<(), MaterialError> {
-        for w in pts.windows(2) {
-            if w[1].0.frequency_hz == w[0].0.frequency_hz {
-                return Err(err(
-                    origin,
-                    w[1].1,
-                    format!("duplicate frequency {} Hz", w[1].0.frequency_hz),
-                ));
-            }
-            if w[1].0.frequency_hz < w[0].0.frequency_hz {
-                return Err(err(
-                    origin,
-                    w[1].1,
-                    "frequencies must increase (within each temperature)",
-                ));
-            }
-        }
-        Ok(())
-    };
-    if t.is_none() {
+    if cols.temperature.is_none() {
         let pts: Vec<(DmtaPoint, usize)> = rows.iter().map(|r| (r.1, r.2)).collect();
-        check_sorted(&pts)?;
+        check_sorted(&pts, origin)?;
         return Ok(DmtaData::Master(pts.into_iter().map(|p| p.0).collect()));
     }
+    group_isotherms(&rows, origin).map(DmtaData::Isotherms)
+}
+
+/// The columns named in the header line (`line`, 1-based; names case-insensitive).
+fn parse_header(header: &str, origin: &str, line: usize) -> Result<Columns, MaterialError> {
+    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+    let col = |name: &str| names.iter().position(|n| n.eq_ignore_ascii_case(name));
+    match (col("frequency_Hz"), col("storage_MPa"), col("loss_MPa")) {
+        (Some(frequency), Some(storage), Some(loss)) => Ok(Columns {
+            frequency,
+            storage,
+            loss,
+            temperature: col("temperature_C"),
+        }),
+        _ => Err(err(
+            origin,
+            line,
+            format!(
+                "missing columns: need frequency_Hz, storage_MPa, loss_MPa (and temperature_C for isotherms); found {}",
+                names.join(", ")
+            ),
+        )),
+    }
+}
+
+/// One data row (`lineno`, 1-based): the point (frequency, moduli positive) and the temperature.
+fn parse_row(line: &str, lineno: usize, cols: &Columns, origin: &str) -> Result<Row, MaterialError> {
+    let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+    let get = |c: usize, name: &str| -> Result<f64, MaterialError> {
+        let cell = cells
+            .get(c)
+            .ok_or_else(|| err(origin, lineno, format!("missing value for {name}")))?;
+        cell.parse::<f64>()
+            .map_err(|_| err(origin, lineno, format!("{name} '{cell}' is not a number")))
+    };
+    let p = DmtaPoint {
+        frequency_hz: get(cols.frequency, "frequency_Hz")?,
+        storage_mpa: get(cols.storage, "storage_MPa")?,
+        loss_mpa: get(cols.loss, "loss_MPa")?,
+    };
+    for (name, v) in [
+        ("frequency_Hz", p.frequency_hz),
+        ("storage_MPa", p.storage_mpa),
+        ("loss_MPa", p.loss_mpa),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(err(origin, lineno, format!("{name} must be positive, got {v}")));
+        }
+    }
+    let temp = match cols.temperature {
+        Some(c) => Some(get(c, "temperature_C")?),
+        None => None,
+    };
+    Ok((temp, p, lineno))
+}
+
+/// Checks that the frequencies of `pts` (point, line number) strictly increase.
+fn check_sorted(pts: &[(DmtaPoint, usize)], origin: &str) -> Result<(), MaterialError> {
+    for w in pts.windows(2) {
+        if w[1].0.frequency_hz == w[0].0.frequency_hz {
+            return Err(err(
+                origin,
+                w[1].1,
+                format!("duplicate frequency {} Hz", w[1].0.frequency_hz),
+            ));
+        }
+        if w[1].0.frequency_hz < w[0].0.frequency_hz {
+            return Err(err(
+                origin,
+                w[1].1,
+                "frequencies must increase (within each temperature)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The rows grouped into isotherms, temperatures increasing, file order within each.
+fn group_isotherms(rows: &[Row], origin: &str) -> Result<Vec<Isotherm>, MaterialError> {
     let mut temps: Vec<f64> = rows.iter().filter_map(|r| r.0).collect();
     temps.sort_by(f64::total_cmp);
     temps.dedup();
     let mut isotherms = Vec::new();
     for temp in temps {
         let pts: Vec<(DmtaPoint, usize)> = rows.iter().filter(|r| r.0 == Some(temp)).map(|r| (r.1, r.2)).collect();
-        check_sorted(&pts)?;
+        check_sorted(&pts, origin)?;
         isotherms.push(Isotherm {
             temperature_c: temp,
             points: pts.into_iter().map(|p| p.0).collect(),
         });
     }
-    Ok(DmtaData::Isotherms(isotherms))
+    Ok(isotherms)
 }
 
 /// Reads a DMTA CSV file.

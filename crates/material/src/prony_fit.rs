@@ -81,7 +81,25 @@ pub fn shear_from_tensile(storage: f64, loss: f64, k: f64) -> (f64, f64) {
 }
 
 /// Fits a Prony series to master-curve points (reduced frequencies).
+///
+/// Phases: check the inputs, place the relaxation times log-spaced over the data's span, solve
+/// the moduli by NNLS, optionally move the times (variable projection), build the series.
 pub fn fit_prony(points: &[DmtaPoint], s: &FitSettings) -> Result<PronyFit, MaterialError> {
+    validate_fit_input(points, s)?;
+    let (tau_lo, tau_hi) = time_span(points);
+    let taus = log_spaced_times(tau_lo, tau_hi, s.terms);
+    let (moduli, residual) = solve_moduli(points, s, &taus);
+    let (taus, moduli) = if s.free_times {
+        optimise_times(points, s, (tau_lo, tau_hi), taus, moduli, residual)
+    } else {
+        (taus, moduli)
+    };
+    prony_from_moduli(&taus, &moduli, s.bulk_mpa)
+}
+
+/// Rejects a term count outside 1…400, fewer than 3 points, a non-positive bulk modulus, or
+/// one too small for the data (`K ≤ E'/3`, where `G* = 3K E*/(9K − E*)` breaks down).
+fn validate_fit_input(points: &[DmtaPoint], s: &FitSettings) -> Result<(), MaterialError> {
     if s.terms == 0 || s.terms > 400 {
         return Err(MaterialError::Invalid(format!(
             "terms must be between 1 and 400, got {}",
@@ -103,49 +121,68 @@ pub fn fit_prony(points: &[DmtaPoint], s: &FitSettings) -> Result<PronyFit, Mate
             s.bulk_mpa, p.storage_mpa
         )));
     }
+    Ok(())
+}
+
+/// The relaxation-time span `1/(2π f_max) … 1/(2π f_min)`, s, of the points' frequencies.
+fn time_span(points: &[DmtaPoint]) -> (f64, f64) {
     let (fmin, fmax) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
         (a.min(p.frequency_hz), b.max(p.frequency_hz))
     });
-    let (tau_lo, tau_hi) = (
+    (
         1.0 / (std::f64::consts::TAU * fmax),
         1.0 / (std::f64::consts::TAU * fmin),
-    );
-    let taus0: Vec<f64> = (0..s.terms)
+    )
+}
+
+/// `terms` relaxation times (s) log-spaced from `tau_lo` to `tau_hi` (one term: their geometric
+/// mean).
+fn log_spaced_times(tau_lo: f64, tau_hi: f64, terms: usize) -> Vec<f64> {
+    (0..terms)
         .map(|i| {
-            let x = if s.terms == 1 {
-                0.5
-            } else {
-                i as f64 / (s.terms - 1) as f64
-            };
+            let x = if terms == 1 { 0.5 } else { i as f64 / (terms - 1) as f64 };
             tau_lo * (tau_hi / tau_lo).powf(x)
         })
-        .collect();
-    let mut taus = taus0;
-    let (mut moduli, mut residual) = solve_moduli(points, s, &taus);
-    if s.free_times {
-        // Variable projection: coordinate descent on log τ_i (the moduli re-solved by NNLS at
-        // every trial), steps from a quarter of the term spacing, halved after each sweep.
-        let spacing = if s.terms > 1 {
-            (tau_hi / tau_lo).log10() / (s.terms - 1) as f64
-        } else {
-            1.0
-        };
-        let mut step = 0.25 * spacing;
-        for _ in 0..4 {
-            for i in 0..taus.len() {
-                for dir in [1.0, -1.0] {
-                    let mut trial = taus.clone();
-                    trial[i] *= 10f64.powf(dir * step);
-                    let (m, r) = solve_moduli(points, s, &trial);
-                    if r < residual {
-                        (taus, moduli, residual) = (trial, m, r);
-                        break;
-                    }
+        .collect()
+}
+
+/// Variable projection: coordinate descent on log τ_i (the moduli re-solved by NNLS at every
+/// trial), steps from a quarter of the term spacing (decades), halved after each of 4 sweeps;
+/// a trial is kept when it lowers the residual.
+fn optimise_times(
+    points: &[DmtaPoint],
+    s: &FitSettings,
+    (tau_lo, tau_hi): (f64, f64),
+    mut taus: Vec<f64>,
+    mut moduli: Vec<f64>,
+    mut residual: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let spacing = if s.terms > 1 {
+        (tau_hi / tau_lo).log10() / (s.terms - 1) as f64
+    } else {
+        1.0
+    };
+    let mut step = 0.25 * spacing;
+    for _ in 0..4 {
+        for i in 0..taus.len() {
+            for dir in [1.0, -1.0] {
+                let mut trial = taus.clone();
+                trial[i] *= 10f64.powf(dir * step);
+                let (m, r) = solve_moduli(points, s, &trial);
+                if r < residual {
+                    (taus, moduli, residual) = (trial, m, r);
+                    break;
                 }
             }
-            step *= 0.5;
         }
+        step *= 0.5;
     }
+    (taus, moduli)
+}
+
+/// The fitted model from moduli `[G∞, G_1, …]` (MPa) and times (s): `G0 = Σ` moduli, fractions
+/// `G_i/G0`, bulk modulus `bulk_mpa`; an error when `G0` is not positive.
+fn prony_from_moduli(taus: &[f64], moduli: &[f64], bulk_mpa: f64) -> Result<PronyFit, MaterialError> {
     let g0: f64 = moduli.iter().sum();
     if g0 <= 0.0 || g0.is_nan() {
         return Err(MaterialError::Invalid(
@@ -162,7 +199,7 @@ pub fn fit_prony(points: &[DmtaPoint], s: &FitSettings) -> Result<PronyFit, Mate
         .collect();
     let model = LinearViscoelastic {
         shear: g0,
-        bulk: s.bulk_mpa,
+        bulk: bulk_mpa,
         prony: PronySeries::new(&terms)?,
         shift: None,
     };

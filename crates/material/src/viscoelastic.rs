@@ -171,6 +171,10 @@ impl Viscoelastic {
     }
 
     /// The step update; `ENERGIES` adds the stored energy and the step's dissipation.
+    ///
+    /// Phases: the base's isochoric stress `S_iso` ([`Self::base_step`]), the branch updates
+    /// ([`Self::update_branches`]), the history write-back and the algorithmic response
+    /// ([`algorithmic_response`]).
     fn respond<const ENERGIES: bool>(
         &self,
         f: &Matrix2<f64>,
@@ -178,6 +182,23 @@ impl Viscoelastic {
         history_old: &[f64],
         history_new: &mut [f64],
     ) -> Result<IsochoricResponse, ConstitutiveError> {
+        let (base, step) = self.base_step::<ENERGIES>(f, history_old)?;
+        let sums = self.update_branches::<ENERGIES>(dt, history_old, history_new, &base, &step);
+        let n = self.prony.len();
+        history_new[NS * (1 + n)..NS * (1 + n) + NE].copy_from_slice(&step.state_new);
+        history_new[..NS].copy_from_slice(&step.s_new);
+        algorithmic_response(f, &base, &step, &sums)
+    }
+
+    /// The base's response at `F` and the step quantities the branches need: `S_iso` (MPa) now
+    /// and its increment, the strain state and its increment, and (`ENERGIES`) the base's step
+    /// work and the energy-measure scales.
+    #[inline]
+    fn base_step<const ENERGIES: bool>(
+        &self,
+        f: &Matrix2<f64>,
+        history_old: &[f64],
+    ) -> Result<(IsochoricResponse, BaseStep), ConstitutiveError> {
         let (base, s33) = self.base.response_with_out_of_plane(f)?;
         let finv = f
             .try_inverse()
@@ -186,12 +207,7 @@ impl Viscoelastic {
         let s_new = [s2[(0, 0)], s2[(1, 1)], 0.5 * (s2[(0, 1)] + s2[(1, 0)]), s33];
         let s_old = &history_old[..NS];
         let ds: [f64; NS] = std::array::from_fn(|k| s_new[k] - s_old[k]);
-        let e_inf = self.prony.relaxed_fraction();
         let g0 = 2.0 * (self.base.c10 + self.base.c01);
-        let mut total: [f64; NS] = std::array::from_fn(|k| e_inf * s_new[k]);
-        let mut g_alg = e_inf;
-        let mut stored = if ENERGIES { e_inf * base.stored_energy } else { 0.0 };
-        let mut dissipation = 0.0;
         let n = self.prony.len();
         let c = f.transpose() * f;
         // E11, E22, E12 and W_iso now and at the last step.
@@ -214,61 +230,140 @@ impl Viscoelastic {
         } else {
             (0.0, 1.0, 1.0)
         };
+        let step = BaseStep {
+            s_new,
+            ds,
+            state_new,
+            de,
+            g0,
+            base_work,
+            kappa_old,
+            kappa_new,
+        };
+        Ok((base, step))
+    }
+
+    /// Updates the branch stresses `Q_i` into `history_new` and sums `S = e∞ S_iso + Σ Q_i`,
+    /// `g = e∞ + Σ e_i γ_i` and (`ENERGIES`) the stored energy and the step's dissipation.
+    #[inline]
+    fn update_branches<const ENERGIES: bool>(
+        &self,
+        dt: f64,
+        history_old: &[f64],
+        history_new: &mut [f64],
+        base: &IsochoricResponse,
+        step: &BaseStep,
+    ) -> BranchSums {
+        let e_inf = self.prony.relaxed_fraction();
+        let mut sums = BranchSums {
+            total: std::array::from_fn(|k| e_inf * step.s_new[k]),
+            g_alg: e_inf,
+            stored: if ENERGIES { e_inf * base.stored_energy } else { 0.0 },
+            dissipation: 0.0,
+        };
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
             let e = term.fraction;
             let q_old = &history_old[NS * (i + 1)..NS * (i + 2)];
             let bf = prepared.map_or_else(|| branch_factors(dt, tau), |p| p.factors[i]);
             let (decay, gam) = (bf.decay, bf.gamma);
-            let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * ds[k]);
+            let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * step.ds[k]);
             history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
-            for k in 0..NS {
-                total[k] += q_new[k];
+            for (t, q) in sums.total.iter_mut().zip(&q_new) {
+                *t += q;
             }
-            g_alg += e * gam;
+            sums.g_alg += e * gam;
             if ENERGIES && e > 0.0 {
-                // Stored κ |dev Q|²/(4 G_i); dissipated: the step work of Q(s) = Q_old e^{−s/τ}
-                // + e (S_iso(s) − S_iso,old) weighted as on the update's path, less the change
-                // of the stored energy (see the module doc).
-                let gi = e * g0;
-                let (w_old, w_new) = (
-                    kappa_old * dev_norm2(q_old) / (4.0 * gi),
-                    kappa_new * dev_norm2(&q_new) / (4.0 * gi),
-                );
-                let step_work = gam * work(q_old, &de) + 2.0 * e * bf.ramp * base_work;
-                stored += w_new;
-                dissipation += step_work - (w_new - w_old);
+                let (w_new, dissipated) = branch_energies(step, e, &bf, q_old, &q_new);
+                sums.stored += w_new;
+                sums.dissipation += dissipated;
             }
         }
-        history_new[NS * (1 + n)..NS * (1 + n) + NE].copy_from_slice(&state_new);
-        history_new[..NS].copy_from_slice(&s_new);
-        // Algorithmic energy g W_iso(C) + H : E with H = S − g S_iso fixed in the step
-        // (E = (C − I)/2, E33 = 0): its F-derivative is F (g S_iso + H) = P.
-        let h: [f64; NS] = std::array::from_fn(|k| total[k] - g_alg * s_new[k]);
-        let potential = g_alg * base.stored_energy + work(&h, &state_new);
-        let s_tot = Matrix2::new(total[0], total[2], total[2], total[1]);
-        let s_iso = Matrix2::new(s_new[0], s_new[2], s_new[2], s_new[1]);
-        let stress = f * s_tot;
-        let mut tangent = g_alg * base.tangent;
-        let geometric = s_tot - g_alg * s_iso;
-        for i in 0..2 {
-            for jj in 0..2 {
-                for ll in 0..2 {
-                    tangent[(2 * i + jj, 2 * i + ll)] += geometric[(jj, ll)];
-                }
-            }
-        }
-        if !stress.iter().all(|v| v.is_finite()) {
-            return Err(ConstitutiveError::Invalid("non-finite viscoelastic stress".into()));
-        }
-        Ok(IsochoricResponse {
-            stress,
-            tangent,
-            stored_energy: stored,
-            dissipation,
-            potential,
-        })
+        sums
     }
+}
+
+/// The base's step quantities (`Viscoelastic::base_step`).
+struct BaseStep {
+    /// `S_iso` now (11, 22, 12, 33), MPa.
+    s_new: [f64; NS],
+    /// `S_iso − S_iso,old`, MPa.
+    ds: [f64; NS],
+    /// E11, E22, E12 and `W_iso` (MPa) now.
+    state_new: [f64; NE],
+    /// `ΔE` (11, 22, 12).
+    de: [f64; 3],
+    /// `G0 = 2 (c10 + c01)`, MPa.
+    g0: f64,
+    /// `∫ (S_iso − S_iso,old) : dE`, MPa (0 without energies).
+    base_work: f64,
+    /// Energy-measure scale `κ` at the last step (1 without energies).
+    kappa_old: f64,
+    /// Energy-measure scale `κ` now (1 without energies).
+    kappa_new: f64,
+}
+
+/// The branch sums of a step (`Viscoelastic::update_branches`).
+struct BranchSums {
+    /// `S = e∞ S_iso + Σ Q_i` (11, 22, 12, 33), MPa.
+    total: [f64; NS],
+    /// `g = e∞ + Σ e_i γ_i`.
+    g_alg: f64,
+    /// Stored energy, MPa.
+    stored: f64,
+    /// Dissipation in the step, MPa.
+    dissipation: f64,
+}
+
+/// One branch's stored energy `κ |dev Q|²/(4 G_i)` now and its dissipation in the step (MPa):
+/// the step work of `Q(s) = Q_old e^{−s/τ} + e (S_iso(s) − S_iso,old)` weighted as on the
+/// update's path, less the change of the stored energy (see the module doc).
+#[inline]
+fn branch_energies(step: &BaseStep, e: f64, bf: &BranchFactors, q_old: &[f64], q_new: &[f64; NS]) -> (f64, f64) {
+    let gi = e * step.g0;
+    let (w_old, w_new) = (
+        step.kappa_old * dev_norm2(q_old) / (4.0 * gi),
+        step.kappa_new * dev_norm2(q_new) / (4.0 * gi),
+    );
+    let step_work = bf.gamma * work(q_old, &step.de) + 2.0 * e * bf.ramp * step.base_work;
+    (w_new, step_work - (w_new - w_old))
+}
+
+/// `P = F S`, the algorithmic tangent `A = g A_iso + δ_ik (S − g S_iso)_JL` (MPa) and the
+/// algorithmic energy `g W_iso(C) + H : E`, `H = S − g S_iso` fixed in the step (E = (C − I)/2,
+/// E33 = 0), whose F-derivative is `F (g S_iso + H) = P`.
+#[inline]
+fn algorithmic_response(
+    f: &Matrix2<f64>,
+    base: &IsochoricResponse,
+    step: &BaseStep,
+    sums: &BranchSums,
+) -> Result<IsochoricResponse, ConstitutiveError> {
+    let (total, g_alg, s_new) = (&sums.total, sums.g_alg, &step.s_new);
+    let h: [f64; NS] = std::array::from_fn(|k| total[k] - g_alg * s_new[k]);
+    let potential = g_alg * base.stored_energy + work(&h, &step.state_new);
+    let s_tot = Matrix2::new(total[0], total[2], total[2], total[1]);
+    let s_iso = Matrix2::new(s_new[0], s_new[2], s_new[2], s_new[1]);
+    let stress = f * s_tot;
+    let mut tangent = g_alg * base.tangent;
+    let geometric = s_tot - g_alg * s_iso;
+    for i in 0..2 {
+        for jj in 0..2 {
+            for ll in 0..2 {
+                tangent[(2 * i + jj, 2 * i + ll)] += geometric[(jj, ll)];
+            }
+        }
+    }
+    if !stress.iter().all(|v| v.is_finite()) {
+        return Err(ConstitutiveError::Invalid("non-finite viscoelastic stress".into()));
+    }
+    Ok(IsochoricResponse {
+        stress,
+        tangent,
+        stored_energy: sums.stored,
+        dissipation: sums.dissipation,
+        potential,
+    })
 }
 
 impl Constitutive for Viscoelastic {
