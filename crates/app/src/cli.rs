@@ -208,9 +208,9 @@ pub struct SweepArgs {
     /// Scene files and/or directories of scene files.
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
-    /// Parallel jobs [default: number of cores].
-    #[arg(long)]
-    pub jobs: Option<usize>,
+    /// Parallel jobs, at least 1 [default: number of cores].
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub jobs: Option<u64>,
     /// Output directory.
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
@@ -225,9 +225,9 @@ pub struct SweepArgs {
 pub struct BenchArgs {
     /// Scene file (RON). Omit it to time the built-in default scene.
     pub scene: Option<PathBuf>,
-    /// Number of runs.
-    #[arg(long, default_value_t = 5)]
-    pub repeat: usize,
+    /// Number of runs, at least 1.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..))]
+    pub repeat: u64,
     /// Override a scene key (as for `run`).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub overrides: Vec<String>,

@@ -48,9 +48,18 @@ fn run_one(scene_file: &Path, dir: &Path, overrides: &[String]) -> Result<(), Ap
     crate::dispatch::run_scene(Scene::load(scene_file, overrides)?, dir).map(|_| ())
 }
 
+/// What a sweep did: its table (Markdown) and the scenes that failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOutcome {
+    /// The table, as written to `table.md`.
+    pub table: String,
+    /// Stems of the scenes that failed.
+    pub failed: Vec<String>,
+}
+
 /// Runs the scenes with `jobs` parallel jobs into `out/<scene stem>/`, each with the
-/// `--set`-style `overrides`; returns the table rows.
-pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize, overrides: &[String]) -> Result<String, AppError> {
+/// `--set`-style `overrides`; writes the table and returns it with the failed scenes.
+pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize, overrides: &[String]) -> Result<SweepOutcome, AppError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
@@ -80,7 +89,18 @@ pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize, overrides: &[String]) -
             .collect()
     });
     bar.finish_with_message("done");
-    table(&outcomes, out)
+    let failed = outcomes
+        .iter()
+        .filter(|(_, r)| r.is_err())
+        .map(|(f, _)| {
+            f.file_stem()
+                .map_or("scene".into(), |s| s.to_string_lossy().to_string())
+        })
+        .collect();
+    Ok(SweepOutcome {
+        table: table(&outcomes, out)?,
+        failed,
+    })
 }
 
 fn field(v: &serde_json::Value, k: &str) -> String {

@@ -376,7 +376,9 @@ fn sweep_runs_scenes_resumably_and_tabulates() {
     }
     std::fs::write(dir.path().join("scenes/bad.ron"), "Scene(").unwrap();
     let o = hysfric(&["sweep", "scenes", "--jobs", "2", "--out", "sw"], dir.path());
-    assert!(o.status.success(), "{}", stderr(&o));
+    // The failing scene does not stop the others, and the sweep says so in its exit code.
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("1 of 3 scenes failed (bad)"), "{}", stderr(&o));
     let table = std::fs::read_to_string(dir.path().join("sw/table.md")).unwrap();
     assert!(
         table.contains("| a |") && table.contains("| b |") && table.contains("failed"),
@@ -394,6 +396,12 @@ fn sweep_runs_scenes_resumably_and_tabulates() {
     let o = hysfric(&["sweep", "scenes", "--out", "sw"], dir.path());
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(table.contains("already done"), "{table}");
+    // Zero jobs or zero bench repeats are refused, not silently mended.
+    for args in [&["sweep", "scenes", "--jobs", "0"][..], &["bench", "--repeat", "0"][..]] {
+        let o = hysfric(args, dir.path());
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains("0 is not in 1.."), "{args:?}: {}", stderr(&o));
+    }
 }
 
 /// A scene nested 20 000 brackets deep, through `--set` (the patcher) and as a `--set` value:

@@ -12,7 +12,7 @@ pub fn bench(args: BenchArgs) -> Result<(), AppError> {
     let scene = super::load(args.scene.as_deref(), &args.overrides)?;
     let mut walls = Vec::new();
     let mut last = None;
-    for _ in 0..args.repeat.max(1) {
+    for _ in 0..args.repeat {
         let t = Instant::now();
         let r = Simulation::new(scene.clone())?.run()?;
         walls.push(t.elapsed().as_secs_f64());
