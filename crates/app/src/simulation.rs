@@ -118,7 +118,7 @@ impl Simulation {
     /// averages over the last period.
     fn final_contact(
         &self,
-        nodes: &[fe_core::model::ContactNode],
+        nodes: &[fe_core::contact_assembly::ContactNode],
         shift: f64,
         history: Option<&SlidingHistory>,
     ) -> ContactSummary {

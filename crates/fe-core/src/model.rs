@@ -21,8 +21,6 @@ use crate::scatter::Scatter;
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
 
-pub use crate::contact_assembly::ContactNode;
-
 /// Energies and forces of an evaluation.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Evaluation {

@@ -12,8 +12,8 @@
 //! Penetration depth (DESIGN.md §4): height of the highest point of the rigid surface minus
 //! the height of the surface at the lowest contact edge.
 
+use fe_core::contact_assembly::ContactNode;
 use fe_core::contact_geometry::Placement;
-use fe_core::model::ContactNode;
 use fe_core::RoughSurface;
 
 /// One contact patch, µm (right > left; `right` may exceed the cell when the patch wraps).

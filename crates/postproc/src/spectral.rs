@@ -299,7 +299,7 @@ fn solve_restricted(
 
 impl SpectralSolution {
     /// The solution as contact-face nodes, for [`crate::contact_patch::summarize`].
-    pub fn contact_nodes(&self, surface: &dyn RoughSurface) -> Vec<fe_core::model::ContactNode> {
+    pub fn contact_nodes(&self, surface: &dyn RoughSurface) -> Vec<fe_core::contact_assembly::ContactNode> {
         let dx = if self.x.len() > 1 {
             self.x[1] - self.x[0]
         } else {
@@ -310,7 +310,7 @@ impl SpectralSolution {
             .zip(&self.pressure)
             .zip(&self.surface_height)
             .zip(&self.profile)
-            .map(|(((&x, &p), &h), &s)| fe_core::model::ContactNode {
+            .map(|(((&x, &p), &h), &s)| fe_core::contact_assembly::ContactNode {
                 x_ref: x,
                 position: [x, h],
                 gap: h - s,

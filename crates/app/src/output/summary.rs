@@ -1,7 +1,7 @@
 //! What a run reports: the types of `summary.json` (field order is the file's key order) and
 //! the result a run hands to the writers.
 
-use fe_core::model::ContactNode;
+use fe_core::contact_assembly::ContactNode;
 use serde::Serialize;
 
 /// Time split of a run, s.
