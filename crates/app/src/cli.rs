@@ -88,11 +88,9 @@ pub struct CheckArgs {
     pub overrides: Vec<String>,
 }
 
-/// `hysfric curves`.
+/// The temperatures a curve family is drawn at (`curves`, `spectral`).
 #[derive(Args)]
-pub struct CurvesArgs {
-    /// Material file (RON), e.g. materials/one_term_example.ron.
-    pub material: PathBuf,
+pub struct Temperatures {
     /// Temperatures, °C, comma separated.
     #[arg(
         long,
@@ -101,6 +99,16 @@ pub struct CurvesArgs {
         allow_hyphen_values = true
     )]
     pub temps: Vec<f64>,
+}
+
+/// `hysfric curves`.
+#[derive(Args)]
+pub struct CurvesArgs {
+    /// Material file (RON), e.g. materials/one_term_example.ron.
+    pub material: PathBuf,
+    /// Temperatures.
+    #[command(flatten)]
+    pub temperatures: Temperatures,
     /// Output directory [default: out/<material name>].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -183,14 +191,9 @@ pub struct SpectralArgs {
     /// Number of speeds.
     #[arg(long, default_value_t = 50)]
     pub count: usize,
-    /// Temperatures, °C.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = "-50,25,150",
-        allow_hyphen_values = true
-    )]
-    pub temps: Vec<f64>,
+    /// Temperatures.
+    #[command(flatten)]
+    pub temperatures: Temperatures,
     /// Grid points over the period.
     #[arg(long, default_value_t = 4096)]
     pub points: usize,

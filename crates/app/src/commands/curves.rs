@@ -11,9 +11,14 @@ pub fn curves(args: CurvesArgs) -> Result<(), AppError> {
     let lv = spec.linear_viscoelastic(args.material.parent()).map_err(invalid)?;
     let name = super::stem(Some(&args.material), "material");
     let dir = super::out_dir(args.out, &name);
-    let points = master_curves(&lv, &args.temps)?;
-    write_curves(&dir, &points, &args.temps, &format!("{name}: master curves"))?;
-    for &t in &args.temps {
+    let points = master_curves(&lv, &args.temperatures.temps)?;
+    write_curves(
+        &dir,
+        &points,
+        &args.temperatures.temps,
+        &format!("{name}: master curves"),
+    )?;
+    for &t in &args.temperatures.temps {
         for f in [100.0, 900.0] {
             let m = lv.tensile_modulus(f, t).map_err(invalid)?;
             println!(

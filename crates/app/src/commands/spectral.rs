@@ -15,8 +15,8 @@ pub fn spectral(args: SpectralArgs) -> Result<(), AppError> {
     let dir = super::out_dir(args.out, &format!("{name}_spectral"));
     let speeds = parse_speeds(&args.speeds, args.count)?;
     let t = Instant::now();
-    let all = master_curves(&scene, args.points, &speeds, &args.temps, &dir)?;
-    for temp in &args.temps {
+    let all = master_curves(&scene, args.points, &speeds, &args.temperatures.temps, &dir)?;
+    for temp in &args.temperatures.temps {
         let best = all
             .iter()
             .filter(|r| r.temperature_c == *temp)
