@@ -169,9 +169,10 @@ pub struct FitArgs {
     /// Weight of tan δ against E' in a joint fit.
     #[arg(long, default_value_t = 3.0)]
     pub weight: f64,
-    /// Bulk modulus of the rubber, MPa (does not relax).
-    #[arg(long, default_value_t = 2000.0)]
-    pub bulk_mpa: f64,
+    /// Bulk modulus of the rubber, MPa (does not relax) [default: max(2000, 2 × the data's
+    /// largest E'), which fits glassy polymer data too; the report states the value taken].
+    #[arg(long)]
+    pub bulk_mpa: Option<f64>,
     /// Optimise the relaxation times too (slower; default: log-spaced over the data's span).
     #[arg(long)]
     pub free_times: bool,

@@ -27,8 +27,8 @@ pub struct FitRequest {
     pub window: Option<Window>,
     /// tan δ weight (joint fits).
     pub weight: f64,
-    /// Bulk modulus, MPa.
-    pub bulk_mpa: f64,
+    /// Bulk modulus, MPa (`None`: [`material::prony_fit::default_bulk_modulus`] of the data).
+    pub bulk_mpa: Option<f64>,
     /// Optimise the relaxation times.
     pub free_times: bool,
     /// Output material file.
@@ -61,12 +61,17 @@ pub fn report(req: &FitRequest, o: &FitOutcome) -> String {
     let taus = &o.fit.terms;
     let _ = writeln!(
         r,
-        "target {target}; {} terms, τ = {:.3e} … {:.3e} s (log-spaced{}); K = {} MPa; Tref = {} °C; fit {:.1} ms; {} master-curve points\n",
+        "target {target}; {} terms, τ = {:.3e} … {:.3e} s (log-spaced{}); K = {} MPa{}; Tref = {} °C; fit {:.1} ms; {} master-curve points\n",
         taus.len(),
         taus.first().map_or(0.0, |t| t.tau_s),
         taus.last().map_or(0.0, |t| t.tau_s),
         if req.free_times { ", then optimised" } else { "" },
-        req.bulk_mpa,
+        o.fit.model.bulk,
+        if req.bulk_mpa.is_none() {
+            " (the default: max(2000, 2 × the data's largest E'); set --bulk-mpa to choose)"
+        } else {
+            ""
+        },
         req.tref_c,
         1e3 * o.fit_seconds,
         o.master.len()
@@ -182,7 +187,9 @@ pub fn run_fit(req: &FitRequest) -> Result<FitOutcome, AppError> {
     let data = read_dmta(&req.data).map_err(invalid)?;
     let mut s = FitSettings::new(req.terms, req.target);
     s.tan_delta_weight = req.weight;
-    s.bulk_mpa = req.bulk_mpa;
+    s.bulk_mpa = req
+        .bulk_mpa
+        .unwrap_or_else(|| material::prony_fit::default_bulk_modulus(data.max_storage_mpa()));
     s.free_times = req.free_times;
     let o = fit_dmta(&data, req.tref_c, &s, req.window.as_ref()).map_err(invalid)?;
     let spec = o.material(req.tref_c);
@@ -191,11 +198,12 @@ pub fn run_fit(req: &FitRequest) -> Result<FitOutcome, AppError> {
         .to_string_pretty(&spec, pretty)
         .map_err(|e| AppError::Invalid(e.to_string()))?;
     let header = format!(
-        "// Fitted by `hysfric fit {}` ({} terms, target {:?}, Tref {} °C).\n// RMS E' error {:.3} %, max |Δ tan δ| {:.4}, tan δ wiggle {:.4} over the data's span.\n",
+        "// Fitted by `hysfric fit {}` ({} terms, target {:?}, Tref {} °C, K = {} MPa).\n// RMS E' error {:.3} %, max |Δ tan δ| {:.4}, tan δ wiggle {:.4} over the data's span.\n",
         req.data.display(),
         req.terms,
         req.target,
         req.tref_c,
+        o.fit.model.bulk,
         100.0 * o.errors.rms_relative_storage,
         o.errors.max_abs_tan_delta,
         o.wiggle

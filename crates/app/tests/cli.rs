@@ -236,6 +236,30 @@ fn fit_writes_a_usable_material_and_reports_bad_data() {
     // The material file works in `curves`.
     let o = hysfric(&["curves", "m/f.ron", "--temps", "25", "--out", "c"], dir.path());
     assert!(o.status.success(), "{}", stderr(&o));
+    // The default bulk modulus is the data's: the EPDM's largest E' is 2 267 MPa, so
+    // max(2000, 2 E'_max) = 4 534.7 MPa, stated in the report and the material file.
+    let report = std::fs::read_to_string(dir.path().join("m/f.fit.md")).unwrap();
+    assert!(report.contains("K = 4534.68 MPa (the default"), "{report}");
+    // A glassy polymer's master curve (E' from 3 MPa to 6.3 GPa, one decade-wide loss peak
+    // per decade) fits without a flag; with the old default of 2000 MPa it was refused.
+    let mut glassy = String::from("frequency_Hz,storage_MPa,loss_MPa\n");
+    for k in 0..=60 {
+        let f = 10f64.powf(-6.0 + 0.25 * k as f64);
+        let x = (f.log10() - 1.5) / 2.0;
+        let e = 3.0 + (6300.0 - 3.0) / (1.0 + (-2.0 * x).exp());
+        let loss = 0.25 * e / (1.0 + x * x);
+        glassy += &format!("{f:e},{e:.6},{loss:.6}\n");
+    }
+    std::fs::write(dir.path().join("glassy.csv"), glassy).unwrap();
+    let o = hysfric(
+        &["fit", "glassy.csv", "--tref", "20", "--terms", "30", "--out", "g.ron"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("(the default"));
+    let o = hysfric(&["fit", "glassy.csv", "--tref", "20", "--bulk-mpa", "2000"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("raise --bulk-mpa"), "{}", stderr(&o));
     // Bad data: file, line and problem.
     std::fs::write(
         dir.path().join("bad.csv"),

@@ -44,6 +44,17 @@ pub enum DmtaData {
     Master(Vec<DmtaPoint>),
 }
 
+impl DmtaData {
+    /// The largest storage modulus E' of the data, MPa.
+    pub fn max_storage_mpa(&self) -> f64 {
+        let points: Box<dyn Iterator<Item = &DmtaPoint>> = match self {
+            DmtaData::Isotherms(isotherms) => Box::new(isotherms.iter().flat_map(|i| i.points.iter())),
+            DmtaData::Master(points) => Box::new(points.iter()),
+        };
+        points.map(|p| p.storage_mpa).fold(0.0, f64::max)
+    }
+}
+
 fn err(origin: &str, line: usize, what: impl std::fmt::Display) -> MaterialError {
     MaterialError::Invalid(format!("{origin}:{line}: {what}"))
 }

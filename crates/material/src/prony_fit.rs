@@ -97,6 +97,14 @@ pub fn fit_prony(points: &[DmtaPoint], s: &FitSettings) -> Result<PronyFit, Mate
     prony_from_moduli(&taus, &moduli, s.bulk_mpa)
 }
 
+/// The bulk modulus a fit takes when none is given, MPa: `max(2000, 2 E'_max)` for data whose
+/// largest storage modulus is `max_storage_mpa`. 2000 MPa is a filled rubber's; glassy polymer
+/// data (E' of several GPa) need `K > E'/3` for `G* = 3K E*/(9K − E*)`, and `2 E'_max` keeps the
+/// glassy Poisson ratio `ν = (3K − E)/(6K)` at most 5/12 ≈ 0.42, a glassy polymer's.
+pub fn default_bulk_modulus(max_storage_mpa: f64) -> f64 {
+    2000f64.max(2.0 * max_storage_mpa)
+}
+
 /// Rejects a term count outside 1…400, fewer than 3 points, a non-positive bulk modulus, or
 /// one too small for the data (`K ≤ E'/3`, where `G* = 3K E*/(9K − E*)` breaks down).
 fn validate_fit_input(points: &[DmtaPoint], s: &FitSettings) -> Result<(), MaterialError> {
