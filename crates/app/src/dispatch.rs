@@ -68,7 +68,7 @@ pub fn describe_model(scene: &Scene) -> Result<String, AppError> {
     let mut out = String::new();
     if let EstimatorSpec::Spectral { points } = scene.estimator {
         let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
-        let lv = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
+        let lv = spectral_cmd::material(scene)?;
         let _ = writeln!(out, "scene is valid (spectral estimator)");
         let _ = writeln!(out, "surface   {}", surface.describe());
         let _ = writeln!(

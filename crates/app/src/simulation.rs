@@ -42,6 +42,7 @@ impl Simulation {
         wiring::validate(&scene, surface.as_ref())?;
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period()))?;
         let law = wiring::material(&scene)?;
+        wiring::validate_pressure(&scene, law.plane_strain_modulus())?;
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
         let model = CellModel::new(wiring::cell_parts(&scene, mesh, surface, law, loading_modulus)?)?;

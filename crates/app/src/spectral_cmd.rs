@@ -53,8 +53,14 @@ pub struct SpectralSummary {
     pub wall_s: f64,
 }
 
-fn material(scene: &Scene) -> Result<LinearViscoelastic, AppError> {
-    Ok(scene.material.linear_viscoelastic(scene.base_dir.as_deref())?)
+/// The scene's small-strain material, after the checks every estimator makes (loading keys,
+/// pressure against the glassy modulus).
+pub fn material(scene: &Scene) -> Result<LinearViscoelastic, AppError> {
+    crate::wiring::validate_loading(scene)?;
+    let lv = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
+    let (g, k) = (lv.shear, lv.bulk);
+    crate::wiring::validate_pressure(scene, 4.0 * g * (3.0 * k + g) / (3.0 * k + 4.0 * g))?;
+    Ok(lv)
 }
 
 /// One steady-sliding solve at speed `speed_mm_s` and temperature `t_c`.

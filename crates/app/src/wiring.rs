@@ -18,8 +18,57 @@ use crate::scene::{ElementSpec, LineSearchSpec, Scene, SolverSpec};
 /// Fewest elements per shortest wavelength accepted.
 pub const MIN_ELEMENTS_PER_WAVELENGTH: f64 = 8.0;
 
-/// Checks what serde cannot: ranges and the mesh resolution.
+/// Checks what serde cannot, for the finite-element cell: the loading ([`validate_loading`])
+/// and the cell ([`validate_cell`]).
 pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppError> {
+    validate_loading(scene)?;
+    validate_cell(scene, surface)
+}
+
+/// The cell's mesh resolution and block height: at least [`MIN_ELEMENTS_PER_WAVELENGTH`]
+/// elements over the shortest wavelength, a block taller than the surface's peak-to-valley
+/// height (a warning below half the period: the rigid top then holds the contact field, which
+/// decays like exp(−2πy/λ)).
+pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppError> {
+    let h = scene.mesh.contact_size_um;
+    if !(h.is_finite() && h > 0.0) {
+        return Err(AppError::Invalid(format!(
+            "mesh.contact_size_um must be positive, got {h}"
+        )));
+    }
+    let shortest = surface.shortest_wavelength();
+    if shortest / h < MIN_ELEMENTS_PER_WAVELENGTH {
+        return Err(AppError::Invalid(format!(
+            "mesh.contact_size_um = {h} µm gives {:.1} elements over the shortest wavelength {shortest:.4} µm; \
+             at least {MIN_ELEMENTS_PER_WAVELENGTH} are needed: use mesh.contact_size_um ≤ {:.4}",
+            shortest / h,
+            shortest / MIN_ELEMENTS_PER_WAVELENGTH
+        )));
+    }
+    let hb = scene.block.height_um;
+    if !(hb.is_finite() && hb > 0.0) {
+        return Err(AppError::Invalid(format!("block.height_um must be positive, got {hb}")));
+    }
+    let relief = surface.peak_to_valley();
+    if hb <= relief {
+        return Err(AppError::Invalid(format!(
+            "block.height_um = {hb} µm is not taller than the surface's peak-to-valley height {relief:.4} µm: \
+             the asperities would press through the block; use block.height_um ≥ {:.4} (half the period)",
+            0.5 * surface.period()
+        )));
+    }
+    if hb < 0.5 * surface.period() {
+        tracing::warn!(
+            "block.height_um = {hb} µm is below half the period {:.4} µm: the rigid top holds the contact field \
+             (it decays like exp(−2πy/λ)), so µ depends on the block",
+            surface.period()
+        );
+    }
+    Ok(())
+}
+
+/// Checks the loading, time and numerics keys that every estimator uses.
+pub fn validate_loading(scene: &Scene) -> Result<(), AppError> {
     let p = scene.loading.pressure_mpa;
     if !(p.is_finite() && p > 0.0) {
         return Err(AppError::Invalid(format!(
@@ -55,25 +104,6 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
     }
     if v > 0.0 && scene.loading.max_periods == 0 {
         return Err(AppError::Invalid("loading.max_periods must be at least 1".into()));
-    }
-    let h = scene.mesh.contact_size_um;
-    if !(h.is_finite() && h > 0.0) {
-        return Err(AppError::Invalid(format!(
-            "mesh.contact_size_um must be positive, got {h}"
-        )));
-    }
-    let shortest = surface.shortest_wavelength();
-    if shortest / h < MIN_ELEMENTS_PER_WAVELENGTH {
-        return Err(AppError::Invalid(format!(
-            "mesh.contact_size_um = {h} µm gives {:.1} elements over the shortest wavelength {shortest:.4} µm; \
-             at least {MIN_ELEMENTS_PER_WAVELENGTH} are needed: use mesh.contact_size_um ≤ {:.4}",
-            shortest / h,
-            shortest / MIN_ELEMENTS_PER_WAVELENGTH
-        )));
-    }
-    let hb = scene.block.height_um;
-    if !(hb.is_finite() && hb > 0.0) {
-        return Err(AppError::Invalid(format!("block.height_um must be positive, got {hb}")));
     }
     let t = scene.loading.indentation_time_s;
     if !(t.is_finite() && t > 0.0) {
@@ -170,6 +200,20 @@ pub fn mesh_settings(scene: &Scene, period: f64) -> MeshSettings {
         max_aspect: m.max_aspect,
         growth: m.growth,
     }
+}
+
+/// Refuses a mean pressure above the rubber's glassy plane-strain modulus `E*` (MPa): the
+/// strains would exceed any the model is meant for (full contact of a sine needs
+/// `p* = π E* A/λ`).
+pub fn validate_pressure(scene: &Scene, glassy_plane_strain_mpa: f64) -> Result<(), AppError> {
+    let p = scene.loading.pressure_mpa;
+    if p > glassy_plane_strain_mpa {
+        return Err(AppError::Invalid(format!(
+            "loading.pressure_mpa = {p} MPa exceeds the rubber's glassy plane-strain modulus {glassy_plane_strain_mpa:.4e} MPa; \
+             a rubber contact pressure is a small fraction of it"
+        )));
+    }
+    Ok(())
 }
 
 /// The material law of a scene.

@@ -142,6 +142,10 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
         (vec![write("pressure.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), loading: (pressure_mpa: 0.0))"))], "pressure_mpa must be positive"),
         (vec![write("incommensurate.ron", "Scene(surface: Superposed([(wavelength_um: 100.0, amplitude_um: 4.0), (wavelength_um: 70.7107, amplitude_um: 1.0)]), material: Elastic(youngs_mpa: 10.0, poisson: 0.49))")], "not commensurate"),
         (vec![write("pcg_coulomb.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), contact: Penalty(interface_friction: 0.1), numerics: (solver: SprsPcg(tolerance: 1e-10, max_iterations: 1000)))"))], "needs a symmetric tangent"),
+        (vec![write("thin.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), block: (height_um: 1e-3))"))], "is not taller than the surface's peak-to-valley height 8"),
+        (vec![write("huge_p.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), loading: (pressure_mpa: 1e300))"))], "exceeds the rubber's glassy plane-strain modulus"),
+        (vec![write("spectral_p.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), estimator: Spectral(points: 512), loading: (pressure_mpa: -1.0))"))], "pressure_mpa must be positive"),
+        (vec![write("spectral_huge_p.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49), estimator: Spectral(points: 512), loading: (pressure_mpa: 1e300))"))], "exceeds the rubber's glassy plane-strain modulus"),
         (vec!["missing.ron".to_string()], "missing.ron"),
         (vec![write("ok.ron", &format!("Scene({good_surface}, material: Elastic(youngs_mpa: 10.0, poisson: 0.49))")), "--set".into(), "loading.pressure_mpa".into()], "expected key.path=value"),
     ];
