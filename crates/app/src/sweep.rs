@@ -81,7 +81,7 @@ pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize, overrides: &[String]) -
                     Ok(false)
                 } else {
                     bar.set_message(format!("running {stem}"));
-                    run_one(f, &dir, overrides).map(|_| true).map_err(|e| e.to_string())
+                    isolated(|| run_one(f, &dir, overrides))
                 };
                 bar.inc(1);
                 (f.clone(), r)
@@ -101,6 +101,23 @@ pub fn sweep(files: &[PathBuf], out: &Path, jobs: usize, overrides: &[String]) -
         table: table(&outcomes, out)?,
         failed,
     })
+}
+
+/// Runs one scene so that its failure, a panic included, stays its own: the panic's message
+/// becomes the scene's error and the sweep goes on (the scene's state is its own, built
+/// afresh by `run_one`).
+fn isolated(run: impl FnOnce() -> Result<(), AppError>) -> Result<bool, String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
+        Ok(r) => r.map(|_| true).map_err(|e| e.to_string()),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(format!("panicked: {what} (a bug: please report it with the scene)"))
+        }
+    }
 }
 
 fn field(v: &serde_json::Value, k: &str) -> String {
@@ -153,4 +170,23 @@ fn table(outcomes: &[(PathBuf, Result<bool, String>)], out: &Path) -> Result<Str
     write_atomic(&out.join("table.md"), &md)?;
     write_atomic(&out.join("table.csv"), &csv)?;
     Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A panicking scene is one failed row, not the end of the sweep.
+    #[test]
+    fn a_panicking_scene_is_isolated() {
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let r = isolated(|| panic!("index out of bounds"));
+        std::panic::set_hook(hook);
+        let err = r.unwrap_err();
+        assert!(err.contains("panicked: index out of bounds"), "{err}");
+        assert_eq!(isolated(|| Ok(())), Ok(true));
+        let bad = AppError::Invalid("bad".into()).to_string();
+        assert_eq!(isolated(|| Err(AppError::Invalid("bad".into()))), Err(bad));
+    }
 }
