@@ -464,7 +464,7 @@ fn slide_increment_ladder_reproduces() {
             s.mu_force, s.steps_per_contact
         );
         reference.check(
-            &format!("A_m35C/reproduce/{inc}"),
+            &format!("A_m35C/reproduce/{inc:?}"),
             s.mu_force / rung["mu_force"].as_f64().unwrap() - 1.0,
         );
         assert!((s.steps_per_contact - rung["steps_per_contact"].as_f64().unwrap()).abs() < 0.05);
