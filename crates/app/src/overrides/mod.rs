@@ -32,60 +32,39 @@ pub struct Document {
 }
 
 fn write(node: &Node, out: &mut String) {
-    let name = |n: &Option<String>, out: &mut String| {
-        if let Some(n) = n {
-            out.push_str(n);
-        }
-    };
     match node {
         Node::Struct(n, fields) => {
-            name(n, out);
-            out.push('(');
-            for (i, (f, v)) in fields.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
+            out.push_str(n.as_deref().unwrap_or(""));
+            separated(fields, ('(', ')'), out, |(f, v), out| {
                 out.push_str(f);
                 out.push_str(": ");
                 write(v, out);
-            }
-            out.push(')');
+            });
         }
         Node::Tuple(n, items) => {
-            name(n, out);
-            out.push('(');
-            for (i, v) in items.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                write(v, out);
-            }
-            out.push(')');
+            out.push_str(n.as_deref().unwrap_or(""));
+            separated(items, ('(', ')'), out, write);
         }
-        Node::List(items) => {
-            out.push('[');
-            for (i, v) in items.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                write(v, out);
-            }
-            out.push(']');
-        }
-        Node::Map(entries) => {
-            out.push('{');
-            for (i, (k, v)) in entries.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                write(k, out);
-                out.push_str(": ");
-                write(v, out);
-            }
-            out.push('}');
-        }
+        Node::List(items) => separated(items, ('[', ']'), out, write),
+        Node::Map(entries) => separated(entries, ('{', '}'), out, |(k, v), out| {
+            write(k, out);
+            out.push_str(": ");
+            write(v, out);
+        }),
         Node::Atom(a) => out.push_str(a),
     }
+}
+
+/// `items` written by `item`, comma separated, between the `brackets`.
+fn separated<T>(items: &[T], brackets: (char, char), out: &mut String, mut item: impl FnMut(&T, &mut String)) {
+    out.push(brackets.0);
+    for (i, v) in items.iter().enumerate() {
+        if i > 0 {
+            out.push_str(", ");
+        }
+        item(v, out);
+    }
+    out.push(brackets.1);
 }
 
 impl Document {
