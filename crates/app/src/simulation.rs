@@ -96,6 +96,7 @@ impl Simulation {
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
             report.cutbacks += sr.cutbacks;
+            report.loose_solves += sr.loose_steps;
             report.factorisation_seconds += sr.factorisation_seconds;
             report.solve_seconds += sr.solve_seconds;
             slid = Some((sr, s));
@@ -108,6 +109,14 @@ impl Simulation {
             None => None,
         };
         let summary = self.summary(&contact, &report, sliding);
+        if summary.accepted_loose_steps > 0 {
+            tracing::warn!(
+                "{} Newton solves were accepted with the residual above its tolerance (at most 100×, the \
+                 increment having stalled; summary.json: accepted_loose_steps); lower \
+                 numerics.relative_tolerance only if the results must be tighter than that residual",
+                summary.accepted_loose_steps
+            );
+        }
         Ok(RunResult {
             summary,
             contact_nodes: nodes,
@@ -154,6 +163,7 @@ impl Simulation {
             newton_iterations: report.newton_iterations,
             cutbacks: report.cutbacks,
             augmentations: report.augmentations,
+            accepted_loose_steps: report.loose_solves,
             max_penetration_um: report.max_penetration,
             top_displacement_um: report.top_displacement,
             wall_s: self.start.elapsed().as_secs_f64(),

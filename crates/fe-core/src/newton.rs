@@ -133,6 +133,10 @@ pub struct Converged {
     pub factorisation_seconds: f64,
     /// Seconds in triangular solves.
     pub solve_seconds: f64,
+    /// Accepted with the residual above its tolerance: the increment had stalled below a
+    /// tenth of its tolerance with the residual within 100× of its own (the module docs'
+    /// third test). Procedures count these and the run reports them.
+    pub loose: bool,
 }
 
 /// Residual with the prescribed unknowns zeroed (their reactions are not residuals).
@@ -190,6 +194,7 @@ pub fn solve(
             }
             stats.iterations = it;
             stats.residual_norm = res;
+            stats.loose = res > settings.residual_tolerance;
             stats.evaluation = eval;
             return Ok(stats);
         }
@@ -329,5 +334,101 @@ impl LineSearchRun<'_> {
         }
         let trial = system.evaluate(u_trial, r_trial, Some(matrix), false)?;
         Ok(Some((alpha, trial, masked_norm(r_trial, self.prescribed))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear_solver::{SolveStats, SolverError};
+
+    /// A one-unknown system whose residual stays at `floor` whatever `u` (a residual floor
+    /// above the tolerance) with a stiff tangent: the increments stall.
+    struct Floor {
+        floor: f64,
+    }
+
+    impl NonlinearSystem for Floor {
+        fn evaluate(
+            &mut self,
+            _u: &[f64],
+            residual: &mut [f64],
+            tangent: Option<&mut CscMatrix>,
+            _energies: bool,
+        ) -> Result<Evaluation, FeError> {
+            residual[0] = self.floor;
+            if let Some(k) = tangent {
+                k.values[0] = 1e12;
+            }
+            Ok(Evaluation {
+                has_energies: true,
+                ..Evaluation::default()
+            })
+        }
+        fn has_potential(&self) -> bool {
+            false
+        }
+        fn force_controlled(&self, _prescribed: &[usize]) -> bool {
+            false
+        }
+    }
+
+    struct Scalar(f64);
+
+    impl LinearSolver for Scalar {
+        fn name(&self) -> &str {
+            "scalar"
+        }
+        fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
+            self.0 = a.values[0];
+            Ok(())
+        }
+        fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolverError> {
+            x[0] = b[0] / self.0;
+            Ok(SolveStats::default())
+        }
+    }
+
+    /// A stalled increment with the residual within 100× of its tolerance is accepted and
+    /// says so; above 100× it is not accepted.
+    #[test]
+    fn a_loose_acceptance_is_reported() {
+        let settings = NewtonSettings {
+            residual_tolerance: 1e-9,
+            increment_tolerance: 1e-9,
+            line_search: LineSearch::None,
+            ..NewtonSettings::default()
+        };
+        let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
+        let mut u = [0.0];
+        let c = solve(
+            &mut Floor { floor: 5e-8 },
+            &mut Scalar(1.0),
+            &mut matrix,
+            &mut u,
+            &[],
+            &settings,
+        )
+        .unwrap();
+        assert!(c.loose && c.residual_norm > settings.residual_tolerance);
+        let tight = solve(
+            &mut Floor { floor: 5e-10 },
+            &mut Scalar(1.0),
+            &mut matrix,
+            &mut u,
+            &[],
+            &settings,
+        )
+        .unwrap();
+        assert!(!tight.loose);
+        assert!(solve(
+            &mut Floor { floor: 5e-6 },
+            &mut Scalar(1.0),
+            &mut matrix,
+            &mut u,
+            &[],
+            &settings
+        )
+        .is_err());
     }
 }

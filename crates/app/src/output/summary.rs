@@ -126,6 +126,9 @@ pub struct RunSummary {
     pub cutbacks: usize,
     /// Augmented-Lagrange loops.
     pub augmentations: usize,
+    /// Newton solves (indentation and sliding steps) accepted with the residual above its
+    /// tolerance, at most 100× it, because the increment had stalled; warned about when > 0.
+    pub accepted_loose_steps: usize,
     /// Largest remaining penetration of a node into the surface, µm (the contact error).
     pub max_penetration_um: f64,
     /// Vertical displacement of the top, µm.

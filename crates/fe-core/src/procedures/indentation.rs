@@ -65,6 +65,8 @@ pub struct IndentationReport {
     pub cutbacks: usize,
     /// Augmentation loops done.
     pub augmentations: usize,
+    /// Newton solves accepted with the residual above its tolerance ([`Converged::loose`]).
+    pub loose_solves: usize,
     /// Largest penetration at the end, µm.
     pub max_penetration: f64,
     /// Vertical displacement of the top at the end, µm.
@@ -88,6 +90,7 @@ impl IndentationReport {
         self.newton_iterations += c.iterations;
         self.factorisation_seconds += c.factorisation_seconds;
         self.solve_seconds += c.solve_seconds;
+        self.loose_solves += usize::from(c.loose);
     }
 }
 

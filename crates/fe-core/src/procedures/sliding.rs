@@ -67,6 +67,9 @@ pub struct SlidingReport {
     pub failed_newton_iterations: usize,
     /// Cut-backs.
     pub cutbacks: usize,
+    /// Steps accepted with the residual above its tolerance
+    /// ([`crate::newton::Converged::loose`]).
+    pub loose_steps: usize,
     /// Steady state reached (else stopped at `max_periods`).
     pub steady: bool,
     /// Constant-speed periods slid.
@@ -327,6 +330,7 @@ impl<'m, 'o> Sliding<'m, 'o> {
     /// surface's `F_x ds` and the top load's work, trapezoidal) and the observed contact.
     fn accept(&mut self, c: &Converged, load: &StepLoad, u: &[f64], ds: f64) {
         self.report.newton_iterations += c.iterations;
+        self.report.loose_steps += usize::from(c.loose);
         self.report.factorisation_seconds += c.factorisation_seconds;
         self.report.solve_seconds += c.solve_seconds;
         let ev: Evaluation = c.evaluation;

@@ -44,6 +44,7 @@ pub fn solve_in_stages(
         total.factorisation_seconds += c.factorisation_seconds;
         total.solve_seconds += c.solve_seconds;
         total.residual_norm = c.residual_norm;
+        total.loose |= c.loose;
         total.evaluation = c.evaluation;
     }
     Ok(total)
