@@ -399,36 +399,20 @@ mod tests {
             line_search: LineSearch::None,
             ..NewtonSettings::default()
         };
-        let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
-        let mut u = [0.0];
-        let c = solve(
-            &mut Floor { floor: 5e-8 },
-            &mut Scalar(1.0),
-            &mut matrix,
-            &mut u,
-            &[],
-            &settings,
-        )
-        .unwrap();
+        let on_floor = |floor: f64| {
+            let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
+            solve(
+                &mut Floor { floor },
+                &mut Scalar(1.0),
+                &mut matrix,
+                &mut [0.0],
+                &[],
+                &settings,
+            )
+        };
+        let c = on_floor(5e-8).unwrap();
         assert!(c.loose && c.residual_norm > settings.residual_tolerance);
-        let tight = solve(
-            &mut Floor { floor: 5e-10 },
-            &mut Scalar(1.0),
-            &mut matrix,
-            &mut u,
-            &[],
-            &settings,
-        )
-        .unwrap();
-        assert!(!tight.loose);
-        assert!(solve(
-            &mut Floor { floor: 5e-6 },
-            &mut Scalar(1.0),
-            &mut matrix,
-            &mut u,
-            &[],
-            &settings
-        )
-        .is_err());
+        assert!(!on_floor(5e-10).unwrap().loose);
+        assert!(on_floor(5e-6).is_err());
     }
 }
