@@ -58,8 +58,7 @@ pub struct SpectralSummary {
 pub fn material(scene: &Scene) -> Result<LinearViscoelastic, AppError> {
     crate::wiring::validate_loading(scene)?;
     let lv = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
-    let (g, k) = (lv.shear, lv.bulk);
-    crate::wiring::validate_pressure(scene, 4.0 * g * (3.0 * k + g) / (3.0 * k + 4.0 * g))?;
+    crate::wiring::validate_pressure(scene, lv.glassy_plane_strain_modulus())?;
     Ok(lv)
 }
 

@@ -71,6 +71,12 @@ impl LinearViscoelastic {
         })
     }
 
+    /// The glassy (instantaneous) plane-strain modulus `4G0(3K + G0)/(3K + 4G0)`, MPa.
+    pub fn glassy_plane_strain_modulus(&self) -> f64 {
+        let (g, k) = (self.shear, self.bulk);
+        4.0 * g * (3.0 * k + g) / (3.0 * k + 4.0 * g)
+    }
+
     /// Complex plane-strain modulus `E/(1 − ν²) = 4G*(3K + G*)/(3K + 4G*)` (MPa) at `f_hz` and
     /// `t_c`: what a half-plane's surface responds with.
     pub fn plane_strain_modulus(&self, f_hz: f64, t_c: f64) -> Result<Complex<f64>, MaterialError> {
