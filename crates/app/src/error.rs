@@ -31,6 +31,10 @@ pub enum AppError {
     /// The scene is valid RON but describes a model that cannot be built.
     #[error("invalid scene: {0}")]
     Invalid(String),
+    /// A command that ran to its end with a failed result (scenes of a sweep, a tangent
+    /// check): what failed and where to look.
+    #[error("{0}")]
+    Failed(String),
     /// The computation failed.
     #[error(transparent)]
     Fe(#[from] fe_core::FeError),

@@ -17,7 +17,7 @@ pub fn check(args: CheckArgs) -> Result<(), AppError> {
         let (text, ok) = crate::tangent_cmd::report(&crate::Simulation::new(scene)?.tangent_check()?);
         print!("{text}");
         if !ok {
-            return Err(AppError::Invalid(
+            return Err(AppError::Failed(
                 "the assembled tangent does not match its finite differences".into(),
             ));
         }

@@ -23,7 +23,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
     if outcome.failed.is_empty() {
         return Ok(());
     }
-    Err(AppError::Invalid(format!(
+    Err(AppError::Failed(format!(
         "{} of {} scenes failed ({}); the table says why; rerunning the sweep runs only the scenes without a summary",
         outcome.failed.len(),
         files.len(),
