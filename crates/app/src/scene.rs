@@ -55,6 +55,12 @@ pub struct Scene {
     /// Which estimator runs the scene: `FiniteElement` (default) or `Spectral(points: 4096)`.
     #[serde(default)]
     pub estimator: EstimatorSpec,
+    /// How the finite-element cell slides: `Transient` (default: indentation, acceleration,
+    /// periods until steady, the reference study's protocol) or `SteadyState` (the periodic
+    /// steady state in the surface frame, one Newton–Krylov solve). Only with
+    /// `estimator: FiniteElement`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub procedure: Option<Procedure>,
     /// Directory that relative paths in the scene (material files) are taken from.
     #[serde(skip)]
     pub base_dir: Option<std::path::PathBuf>,
@@ -188,6 +194,23 @@ pub enum EstimatorSpec {
         /// Grid points over the period.
         points: usize,
     },
+}
+
+/// The sliding procedure of the finite-element cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Procedure {
+    /// Indentation, acceleration and sliding periods until steady (the study's protocol).
+    #[default]
+    Transient,
+    /// The periodic steady state in the frame of the surface (`fe_core::procedures::steady`).
+    SteadyState,
+}
+
+impl Scene {
+    /// The procedure the scene runs (`Transient` when the key is absent).
+    pub fn procedure(&self) -> Procedure {
+        self.procedure.unwrap_or_default()
+    }
 }
 
 /// Newton line search (see `fe_core::newton`).

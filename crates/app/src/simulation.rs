@@ -21,6 +21,8 @@ use crate::output::{
 use crate::scene::Scene;
 use crate::wiring;
 
+mod steady;
+
 /// A scene made ready to run.
 pub struct Simulation {
     scene: Scene,
@@ -79,8 +81,12 @@ impl Simulation {
         self.solver.name()
     }
 
-    /// Indents the cell, slides it when the scene has a speed, and reports.
+    /// Indents the cell, slides it when the scene has a speed, and reports; with
+    /// `procedure: SteadyState` solves for the steady sliding state instead.
     pub fn run(mut self) -> Result<RunResult, AppError> {
+        if self.scene.procedure() == crate::scene::Procedure::SteadyState {
+            return self.run_steady();
+        }
         let settings = wiring::indentation_settings(&self.scene);
         let (mut state, mut report) = indent(
             &mut self.model,
@@ -150,6 +156,7 @@ impl Simulation {
     ) -> RunSummary {
         let m = &self.model;
         RunSummary {
+            procedure: "Transient",
             contact_fraction: contact.contact_fraction,
             penetration_um: contact.penetration_um,
             mean_pressure_mpa: contact.mean_pressure_mpa,
@@ -181,6 +188,7 @@ impl Simulation {
             },
             westergaard: self.westergaard(contact.contact_fraction),
             sliding,
+            steady_state: None,
         }
     }
 

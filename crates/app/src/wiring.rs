@@ -13,7 +13,7 @@ use material::linear_viscoelastic::LinearViscoelastic;
 use postproc::friction::SemiAnalytical;
 
 use crate::error::AppError;
-use crate::scene::{ElementSpec, LineSearchSpec, Scene, SolverSpec};
+use crate::scene::{ElementSpec, EstimatorSpec, LineSearchSpec, Procedure, Scene, SolverSpec};
 
 /// Fewest elements per shortest wavelength accepted.
 pub const MIN_ELEMENTS_PER_WAVELENGTH: f64 = 8.0;
@@ -67,8 +67,26 @@ pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), Ap
     Ok(())
 }
 
+/// The procedure key: only for the finite-element cell, and the steady state needs a speed.
+fn validate_procedure(scene: &Scene) -> Result<(), AppError> {
+    if let (Some(p), EstimatorSpec::Spectral { .. }) = (scene.procedure, scene.estimator) {
+        return Err(AppError::Invalid(format!(
+            "procedure: {p:?} applies to estimator: FiniteElement; the spectral estimator is already a steady \
+             state: remove the procedure key"
+        )));
+    }
+    if scene.procedure() == Procedure::SteadyState && scene.loading.speed_mm_s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return Err(AppError::Invalid(
+            "procedure: SteadyState needs loading.speed_mm_s > 0 (an indentation is run with procedure: Transient)"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks the loading, time and numerics keys that every estimator uses.
 pub fn validate_loading(scene: &Scene) -> Result<(), AppError> {
+    validate_procedure(scene)?;
     let p = scene.loading.pressure_mpa;
     if !(p.is_finite() && p > 0.0) {
         return Err(AppError::Invalid(format!(

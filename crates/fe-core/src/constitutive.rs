@@ -60,6 +60,26 @@ pub struct VolumetricResponse {
     pub stiffness: f64,
 }
 
+/// The generalized-Maxwell structure of a viscoelastic law (Simo 1987): the total isochoric
+/// second Piola–Kirchhoff stress is `S = e∞ S_iso + Σ_i Q_i` with `Q̇_i + Q_i/τ_i = e_i Ṡ_iso`,
+/// `S_iso` the instantaneous base's stress ([`Constitutive::instantaneous`]) and
+/// `e∞ + Σ e_i = 1`. A procedure that integrates the branches itself (the steady state in the
+/// surface frame, [`crate::procedures::steady`]) reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaxwellBranches {
+    /// Branch energy fractions `e_i`.
+    pub fractions: Vec<f64>,
+    /// Branch relaxation times `τ_i` at the law's temperature (shift applied), s.
+    pub times_s: Vec<f64>,
+}
+
+impl MaxwellBranches {
+    /// The relaxed fraction `e∞ = 1 − Σ e_i`.
+    pub fn relaxed_fraction(&self) -> f64 {
+        1.0 - self.fractions.iter().sum::<f64>()
+    }
+}
+
 /// A point law failed (a physics failure, reported as an `Err`, never a panic).
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum ConstitutiveError {
@@ -121,6 +141,23 @@ pub trait Constitutive: Send + Sync {
     /// rate-dependent law can compute its per-step factors once instead of at every
     /// integration point. The law must still accept any `dt` in [`Constitutive::isochoric`].
     fn prepare_time_step(&mut self, _dt: f64) {}
+    /// The instantaneous (glassy) isochoric response at `f`, no history: for a viscoelastic
+    /// law its base (`S_iso`, `∂P_iso/∂F`), for an elastic one its response. The default
+    /// evaluates [`Constitutive::isochoric_stress`] with no history and so serves only laws
+    /// with `history_len() == 0`; a law with history must override it.
+    fn instantaneous(&self, f: &Matrix2<f64>) -> Result<IsochoricResponse, ConstitutiveError> {
+        if self.history_len() > 0 {
+            return Err(ConstitutiveError::Invalid(format!(
+                "{} carries history but does not give its instantaneous response",
+                self.name()
+            )));
+        }
+        self.isochoric_stress(f, 0.0, &[], &mut [])
+    }
+    /// The law's Maxwell branches (None: an elastic law).
+    fn maxwell_branches(&self) -> Option<MaxwellBranches> {
+        None
+    }
     /// Volumetric energy `U(J)` (J = area ratio in plane strain) and derivatives.
     fn volumetric(&self, j: f64) -> VolumetricResponse;
     /// Instantaneous (glassy) small-strain shear modulus G0, MPa.

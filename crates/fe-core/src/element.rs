@@ -88,6 +88,21 @@ fn reference_gradients(coords: &[[f64; 2]; 4], xi: f64, eta: f64) -> ([[f64; 2];
     (grad, det)
 }
 
+/// Reference positions (µm) of the four Gauss points of the quad with nodes `coords`, in the
+/// order the element evaluates them.
+pub fn gauss_point_positions(coords: &[[f64; 2]; 4]) -> [[f64; 2]; 4] {
+    std::array::from_fn(|gp| {
+        let (xi, eta) = (GAUSS * XI[gp], GAUSS * ETA[gp]);
+        let mut x = [0.0; 2];
+        for a in 0..4 {
+            let n = 0.25 * (1.0 + XI[a] * xi) * (1.0 + ETA[a] * eta);
+            x[0] += n * coords[a][0];
+            x[1] += n * coords[a][1];
+        }
+        x
+    })
+}
+
 /// `B` maps nodal displacements to `vec(F − I)` in the order (11, 12, 21, 22).
 fn b_matrix(grad: &[[f64; 2]; 4]) -> SMatrix<f64, 4, 8> {
     let mut b = SMatrix::<f64, 4, 8>::zeros();

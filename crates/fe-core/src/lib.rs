@@ -42,7 +42,9 @@ pub mod state;
 pub mod tangent_check;
 pub mod translation;
 
-pub use constitutive::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, VolumetricResponse};
+pub use constitutive::{
+    Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, VolumetricResponse,
+};
 pub use contact_law::{ContactLaw, NormalResponse, TangentialResponse};
 pub use error::FeError;
 pub use friction_estimator::{FrictionEstimate, FrictionEstimator, SlidingHistory, SlidingSample};

@@ -27,7 +27,7 @@
 //! area exactly whatever the measure; only the split of an open path between stored and
 //! dissipated carries the measure's finite-strain error.
 
-use fe_core::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, VolumetricResponse};
+use fe_core::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, VolumetricResponse};
 use nalgebra::Matrix2;
 
 use crate::error::MaterialError;
@@ -424,6 +424,17 @@ impl Constitutive for Viscoelastic {
             let factors = self.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
             self.prepared = Some(PreparedStep { dt, factors });
         }
+    }
+
+    fn instantaneous(&self, f: &Matrix2<f64>) -> Result<IsochoricResponse, ConstitutiveError> {
+        self.base.response(f)
+    }
+
+    fn maxwell_branches(&self) -> Option<MaxwellBranches> {
+        Some(MaxwellBranches {
+            fractions: self.prony.terms().iter().map(|t| t.fraction).collect(),
+            times_s: self.times.clone(),
+        })
     }
 
     fn volumetric(&self, j: f64) -> VolumetricResponse {

@@ -7,7 +7,8 @@ use std::path::Path;
 mod summary;
 
 pub use summary::{
-    ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
+    ModelDescription, RunResult, RunSummary, SlidingSummary, SteadySummary, Timings, WestergaardReference,
+    MIN_STEPS_PER_CONTACT,
 };
 
 use crate::error::AppError;
@@ -102,6 +103,9 @@ pub fn human_summary(result: &RunResult) -> String {
     if let Some(sl) = &s.sliding {
         sliding_lines(&mut out, sl);
     }
+    if let Some(st) = &s.steady_state {
+        steady_lines(&mut out, st);
+    }
     if let Some(w) = &s.westergaard {
         let _ = writeln!(
             out,
@@ -152,5 +156,32 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
         sl.slide_increment_um,
         sl.sliding_newton_iterations,
         sl.sliding_failed_newton_iterations
+    );
+}
+
+/// The friction, accuracy and cost lines of a steady-state run.
+fn steady_lines(out: &mut String, st: &SteadySummary) {
+    let _ = writeln!(
+        out,
+        "friction  µ_force {:.5}, µ_energy {:.5}, µ0 (semi-analytical) {:.5}; steady state in the surface frame",
+        st.mu_force, st.mu_energy, st.mu_semi_analytical
+    );
+    let _ = writeln!(
+        out,
+        "accuracy  energy closure {:+.3} % (µ_energy against µ_force), {:.1} face elements across the narrowest \
+         contact, residual {:.1e}",
+        100.0 * st.closure_error,
+        st.elements_per_contact,
+        st.relative_residual
+    );
+    let _ = writeln!(
+        out,
+        "material  at v/λ = {:.4} Hz: E' = {:.4} MPa, tan δ = {:.4}",
+        st.excitation_hz, st.storage_at_excitation_mpa, st.tan_delta_at_excitation
+    );
+    let _ = writeln!(
+        out,
+        "steady    {} Newton iterations, {} GMRES iterations, {} residual evaluations ({:.3} s in GMRES)",
+        st.iterations, st.linear_iterations, st.residual_evaluations, st.gmres_s
     );
 }

@@ -97,9 +97,44 @@ impl SlidingSummary {
     }
 }
 
+/// What the steady-state procedure adds to `summary.json` (`procedure: SteadyState`): the
+/// sliding keys that apply, and its own accuracy and cost.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SteadySummary {
+    /// µ from the contact forces (the top's reaction).
+    pub mu_force: f64,
+    /// µ from the branches' dissipation per unit slide (work form `Σ ∮ Q_i : dE`).
+    pub mu_energy: f64,
+    /// The semi-analytical µ0 = π (E'/p̄) tan δ (h/λ)³.
+    pub mu_semi_analytical: f64,
+    /// E' at f = v/λ and the temperature, MPa.
+    pub storage_at_excitation_mpa: f64,
+    /// tan δ at f = v/λ and the temperature.
+    pub tan_delta_at_excitation: f64,
+    /// Excitation frequency v/λ, Hz.
+    pub excitation_hz: f64,
+    /// (µ_energy − µ_force)/µ_force: the discretisation's energy closure.
+    pub closure_error: f64,
+    /// Face elements across the narrowest contact patch.
+    pub elements_per_contact: f64,
+    /// Newton iterations of the steady solve (the starting indentation's are in
+    /// `newton_iterations`).
+    pub iterations: usize,
+    /// GMRES iterations in all.
+    pub linear_iterations: usize,
+    /// Residual evaluations (two element passes each).
+    pub residual_evaluations: usize,
+    /// Final ‖R‖₂/(p̄ W).
+    pub relative_residual: f64,
+    /// Seconds in GMRES (its residual evaluations and preconditioner solves).
+    pub gmres_s: f64,
+}
+
 /// What a run reports (`summary.json`).
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct RunSummary {
+    /// The sliding procedure: `Transient` or `SteadyState`.
+    pub procedure: &'static str,
     /// Contact length / period.
     pub contact_fraction: f64,
     /// Penetration depth, µm (DESIGN.md §4).
@@ -144,6 +179,9 @@ pub struct RunSummary {
     /// Sliding results (speed > 0).
     #[serde(flatten)]
     pub sliding: Option<SlidingSummary>,
+    /// Steady-state results (`procedure: SteadyState`).
+    #[serde(flatten)]
+    pub steady_state: Option<SteadySummary>,
 }
 
 /// One line for each adapter of the run.

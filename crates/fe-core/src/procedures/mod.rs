@@ -7,9 +7,13 @@
 //! * [`sliding`]: the transient slide after the indentation (acceleration, constant-speed
 //!   periods until steady), with its [`increment`] control, the predictor (the field
 //!   translated with the surface) and [`staged`] solves.
+//! * `steady` (feature `faer`): steady sliding in the surface frame, the periodic steady state
+//!   in one Newton–Krylov solve.
 
 pub mod increment;
 pub mod indentation;
 pub(crate) mod predictor;
 pub mod sliding;
 pub mod staged;
+#[cfg(feature = "faer")]
+pub mod steady;

@@ -1,0 +1,86 @@
+//! `procedure: SteadyState`: the steady sliding state in the surface frame
+//! ([`fe_core::procedures::steady`]) and what it reports.
+
+use fe_core::procedures::steady::{SteadyCell, SteadyIteration, SteadySettings};
+use postproc::contact_patch::summarize;
+
+use super::Simulation;
+use crate::error::AppError;
+use crate::output::{RunResult, SteadySummary};
+use crate::wiring;
+
+impl Simulation {
+    /// Solves the scene's steady sliding state and reports it.
+    pub(super) fn run_steady(mut self) -> Result<RunResult, AppError> {
+        let speed = 1e3 * self.scene.loading.speed_mm_s; // µm/s
+        let settings = steady_settings(&self.scene);
+        let pressure = self.scene.loading.pressure_mpa;
+        let mut progress = |it: &SteadyIteration| {
+            tracing::info!(
+                "steady state: iteration {:>2}, residual {:.2e}, µ_force {:.6} ({} GMRES iterations, step {:.3})",
+                it.iteration,
+                it.relative_residual,
+                it.mu_force,
+                it.linear_iterations,
+                it.step_length
+            );
+        };
+        let (state, report) = {
+            let mut cell = SteadyCell::new(&mut self.model, speed)?;
+            cell.solve(self.solver.as_mut(), pressure, &settings, &mut progress)?
+        };
+        let m = &self.model;
+        let nodes = m.contact_nodes(&state);
+        let contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
+        let period = m.surface.period();
+        let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, speed, period, self.scene.temperature_c)?;
+        let narrowest = contact
+            .patches
+            .iter()
+            .map(|p| p.right - p.left)
+            .fold(f64::INFINITY, f64::min);
+        let steady = SteadySummary {
+            mu_force: report.mu_force,
+            mu_energy: report.mu_energy,
+            mu_semi_analytical: semi.mu(contact.penetration_um),
+            storage_at_excitation_mpa: semi.storage_mpa,
+            tan_delta_at_excitation: semi.tan_delta,
+            excitation_hz: f,
+            closure_error: (report.mu_energy - report.mu_force) / report.mu_force,
+            elements_per_contact: if narrowest.is_finite() {
+                narrowest / m.mesh.contact_size
+            } else {
+                0.0
+            },
+            iterations: report.iterations,
+            linear_iterations: report.linear_iterations,
+            residual_evaluations: report.residual_evaluations,
+            relative_residual: report.relative_residual,
+            gmres_s: report.krylov_seconds,
+        };
+        let mut ind = report.indentation.clone();
+        ind.assembly_seconds = m.assembly_seconds();
+        ind.factorisation_seconds += report.factorisation_seconds;
+        ind.solve_seconds += report.krylov_seconds;
+        ind.augmentations += report.augmentations;
+        let mut summary = self.summary(&contact, &ind, None);
+        summary.procedure = "SteadyState";
+        summary.steady_state = Some(steady);
+        Ok(RunResult {
+            summary,
+            contact_nodes: nodes,
+            history: Default::default(),
+        })
+    }
+}
+
+/// The steady-state settings of a scene: its Newton tolerance and iteration limit, and the
+/// starting indentation's settings.
+pub(crate) fn steady_settings(scene: &crate::scene::Scene) -> SteadySettings {
+    SteadySettings {
+        relative_tolerance: scene.numerics.relative_tolerance,
+        max_iterations: scene.numerics.max_iterations.max(40),
+        indentation: wiring::indentation_settings(scene),
+        ..SteadySettings::default()
+    }
+}

@@ -1,0 +1,194 @@
+//! The Newton step of the steady state as a faer linear operator: the Jacobian of the
+//! non-local residual applied by a directional difference (Jacobian-free Newton–Krylov, Knoll
+//! & Keyes 2004, JCP 193), preconditioned by the factorised local tangent, solved by restarted
+//! GMRES (`faer_gmres`).
+
+use std::sync::Mutex;
+
+use faer::dyn_stack::{MemStack, StackReq};
+use faer::matrix_free::{LinOp, Precond};
+use faer::{MatMut, MatRef, Par};
+
+use crate::error::FeError;
+use crate::linear_solver::LinearSolver;
+
+/// Something whose residual can be evaluated at trial displacements.
+pub trait Residual: Send {
+    /// Writes `R(u)` into `r`.
+    fn residual(&mut self, u: &[f64], r: &mut [f64]) -> Result<(), FeError>;
+}
+
+struct JacobianInner<'a> {
+    system: &'a mut dyn Residual,
+    u: Vec<f64>,
+    r0: Vec<f64>,
+    trial: Vec<f64>,
+    r: Vec<f64>,
+    evaluations: usize,
+    error: Option<FeError>,
+}
+
+/// `v ↦ (R(u + εv) − R(u))/ε` at a fixed `u`.
+pub struct Jacobian<'a> {
+    inner: Mutex<JacobianInner<'a>>,
+    n: usize,
+}
+
+impl std::fmt::Debug for Jacobian<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Jacobian({}×{})", self.n, self.n)
+    }
+}
+
+impl<'a> Jacobian<'a> {
+    /// The Jacobian of `system` at `u`, whose residual is `r0`.
+    pub fn new(system: &'a mut dyn Residual, u: &[f64], r0: &[f64]) -> Self {
+        let n = u.len();
+        Self {
+            inner: Mutex::new(JacobianInner {
+                system,
+                u: u.to_vec(),
+                r0: r0.to_vec(),
+                trial: vec![0.0; n],
+                r: vec![0.0; n],
+                evaluations: 0,
+                error: None,
+            }),
+            n,
+        }
+    }
+
+    /// Residual evaluations done, and the first failure of one.
+    pub fn finish(self) -> (usize, Option<FeError>) {
+        let inner = self.inner.into_inner().unwrap_or_else(|p| p.into_inner());
+        (inner.evaluations, inner.error)
+    }
+}
+
+impl LinOp<f64> for Jacobian<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.n
+    }
+    fn ncols(&self) -> usize {
+        self.n
+    }
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        let inner = &mut *guard;
+        for col in 0..rhs.ncols() {
+            let v_max = (0..self.n).map(|i| rhs[(i, col)].abs()).fold(0.0, f64::max);
+            if v_max == 0.0 || inner.error.is_some() {
+                let fill = if v_max == 0.0 { 0.0 } else { f64::NAN };
+                (0..self.n).for_each(|i| out[(i, col)] = fill);
+                continue;
+            }
+            let u_max = inner.u.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+            // ε ‖v‖∞ ≈ 1e−7 of the displacement scale: the difference's truncation and
+            // round-off errors balance near √(machine ε).
+            let eps = 1e-7 * (1e-3 + u_max) / v_max;
+            for i in 0..self.n {
+                inner.trial[i] = inner.u[i] + eps * rhs[(i, col)];
+            }
+            inner.evaluations += 1;
+            let JacobianInner { system, trial, r, .. } = inner;
+            if let Err(e) = system.residual(trial, r) {
+                inner.error = Some(e);
+                (0..self.n).for_each(|i| out[(i, col)] = f64::NAN);
+                continue;
+            }
+            for i in 0..self.n {
+                out[(i, col)] = (inner.r[i] - inner.r0[i]) / eps;
+            }
+        }
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack);
+    }
+}
+
+/// The factorised local tangent as a preconditioner.
+pub struct LocalTangent<'a> {
+    solver: Mutex<&'a mut dyn LinearSolver>,
+    n: usize,
+    rhs: Mutex<(Vec<f64>, Vec<f64>)>,
+}
+
+impl std::fmt::Debug for LocalTangent<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "LocalTangent({})", self.n)
+    }
+}
+
+impl<'a> LocalTangent<'a> {
+    /// `solver` must hold the factorised local tangent of size `n`.
+    pub fn new(solver: &'a mut dyn LinearSolver, n: usize) -> Self {
+        Self {
+            solver: Mutex::new(solver),
+            n,
+            rhs: Mutex::new((vec![0.0; n], vec![0.0; n])),
+        }
+    }
+}
+
+impl LinOp<f64> for LocalTangent<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.n
+    }
+    fn ncols(&self) -> usize {
+        self.n
+    }
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        let mut solver = self.solver.lock().unwrap_or_else(|p| p.into_inner());
+        let mut buffers = self.rhs.lock().unwrap_or_else(|p| p.into_inner());
+        let (b, x) = &mut *buffers;
+        for col in 0..rhs.ncols() {
+            (0..self.n).for_each(|i| b[i] = rhs[(i, col)]);
+            if solver.solve(b, x).is_err() {
+                x.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+            (0..self.n).for_each(|i| out[(i, col)] = x[i]);
+        }
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack);
+    }
+}
+
+impl Precond<f64> for LocalTangent<'_> {}
+
+/// `J M⁻¹`: right preconditioning, so that GMRES minimises the true residual `‖b − J x‖`
+/// (left preconditioning would weigh it by `M⁻¹`, whose glassy local tangent shrinks the
+/// relaxed modes' errors ~300× and stops GMRES early); the solution is `x = M⁻¹ z`.
+#[derive(Debug)]
+pub struct RightPreconditioned<'j, 'a, 'p> {
+    /// The operator.
+    pub jacobian: &'j Jacobian<'a>,
+    /// The preconditioner.
+    pub preconditioner: &'j LocalTangent<'p>,
+}
+
+impl LinOp<f64> for RightPreconditioned<'_, '_, '_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.jacobian.n
+    }
+    fn ncols(&self) -> usize {
+        self.jacobian.n
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        let mut y = faer::Mat::<f64>::zeros(rhs.nrows(), rhs.ncols());
+        self.preconditioner.apply(y.as_mut(), rhs, par, stack);
+        self.jacobian.apply(out, y.as_ref(), par, stack);
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack);
+    }
+}

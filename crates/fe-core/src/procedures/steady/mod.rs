@@ -1,0 +1,511 @@
+//! Steady sliding in the frame of the rigid surface: the periodic steady state of the
+//! transient's slide, in one nonlinear solve.
+//!
+//! **Kinematics.** The surface moves at `−v` under the cell (as in [`crate::sliding`]); label
+//! the rubber by `ξ = X + v t e₁`, its reference position relative to the surface. In steady
+//! sliding the displacement is a periodic `u(ξ)`, `F = I + ∇_ξ u`, and the material rate of a
+//! field is `v ∂/∂ξ₁` (exact at finite strain): the rubber flows downstream (+ξ₁) along its
+//! reference rows `ξ₂ = const` while the contact stays where it is. The mesh, the unknowns,
+//! the top (u₁ = 0, one shared u₂ carrying `p̄ W`) and the node-to-surface contact are the
+//! transient's, the surface fixed at shift 0.
+//!
+//! **Branches.** Along a row `v ∂Q_i/∂ξ₁ + Q_i/τ_i = v e_i ∂S_iso/∂ξ₁` has the periodic
+//! solution `Q_i = e_i (S_iso − w_i ∗ S_iso)` ([`kernel`]: exact for piecewise-linear `S_iso`,
+//! the transient's update with `Δt = Δξ/v` closed around the period, stable for every
+//! `W/(vτ)` from 1e−17 to 1e3), so the total stress is `S = S_iso − M` with the memory stress
+//! `M = Σ e_i w_i ∗ S_iso` ([`memory`], [`law`]). The steady state is the transient's
+//! `t → ∞` limit: every branch has relaxed to its row mean, the indentation's dent included.
+//!
+//! **Solver.** `M` couples each row non-locally, so the exact tangent is dense within a row
+//! and non-symmetric. Newton–Krylov: each Newton step solves `J δu = −R` by restarted GMRES
+//! ([`krylov`]), `J` applied by a directional difference of the residual, preconditioned by
+//! the factorised local tangent (`g A_iso + …` with `g` the points' own kernel weights; faer
+//! LDLᵀ for the frictionless interface), with a backtracking line search on `‖R‖`. The start
+//! is the indentation of the elastic rubber whose modulus is the storage modulus at the
+//! excitation `v/W`.
+//!
+//! **Friction.** `µ_force = −F_x/F_y` from the contact forces (the top's reaction); `µ_energy`
+//! from the dissipation's work form per unit slide, `Σ_rows t ∮ Σ_i Q_i : dE`, over `F_y`
+//! ([`Memory::dissipation_force`]); the branches' stored energy is periodic and drops out.
+
+pub mod kernel;
+mod krylov;
+pub mod law;
+pub mod memory;
+pub mod rows;
+
+use std::time::Instant;
+
+use faer::{Mat, Par};
+
+use crate::error::FeError;
+use crate::linear_solver::LinearSolver;
+use crate::model::{CellModel, Evaluation};
+use crate::procedures::indentation::{indent, IndentationReport, IndentationSettings, MULTIPLIER_TOLERANCE};
+use crate::sparse::CscMatrix;
+use crate::state::{CellState, StepLoad};
+use krylov::{Jacobian, LocalTangent, Residual, RightPreconditioned};
+use law::SteadyLaw;
+pub use memory::Memory;
+
+/// Settings of the steady-state solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadySettings {
+    /// Residual tolerance relative to the total load `p̄ W` (default 1e−8).
+    pub relative_tolerance: f64,
+    /// Newton iterations allowed (default 40).
+    pub max_iterations: usize,
+    /// Relative GMRES tolerance of a Newton step (default 1e−3; tightened near convergence
+    /// only as far as the Newton tolerance needs).
+    pub linear_tolerance: f64,
+    /// GMRES restart length (default 80).
+    pub restart: usize,
+    /// GMRES restart cycles allowed per Newton step (default 6).
+    pub max_restarts: usize,
+    /// The indentation that gives the start.
+    pub indentation: IndentationSettings,
+}
+
+impl Default for SteadySettings {
+    fn default() -> Self {
+        Self {
+            relative_tolerance: 1e-8,
+            max_iterations: 40,
+            linear_tolerance: 1e-3,
+            restart: 80,
+            max_restarts: 6,
+            indentation: IndentationSettings::default(),
+        }
+    }
+}
+
+/// One Newton iteration, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SteadyIteration {
+    /// Newton iteration (0: the start).
+    pub iteration: usize,
+    /// `‖R‖₂ / (p̄ W)`.
+    pub relative_residual: f64,
+    /// `µ_force` so far.
+    pub mu_force: f64,
+    /// GMRES iterations of the step that led here.
+    pub linear_iterations: usize,
+    /// Line-search factor of that step.
+    pub step_length: f64,
+}
+
+/// What the steady-state solve found and what it cost.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SteadyReport {
+    /// `−F_x/F_y` from the contact forces.
+    pub mu_force: f64,
+    /// Dissipation per unit slide over `F_y`.
+    pub mu_energy: f64,
+    /// Contact force on the rubber (x, y), µm·MPa.
+    pub contact_force: [f64; 2],
+    /// The branches' dissipation per unit slide, µm·MPa.
+    pub dissipation_force: f64,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// GMRES iterations in all.
+    pub linear_iterations: usize,
+    /// Residual evaluations (two element passes each).
+    pub residual_evaluations: usize,
+    /// Augmented-Lagrange updates.
+    pub augmentations: usize,
+    /// Final `‖R‖₂ / (p̄ W)`.
+    pub relative_residual: f64,
+    /// Smallest and largest local factor `g` (the preconditioner's modulus over G0).
+    pub factor_range: (f64, f64),
+    /// The starting factor (storage modulus at the excitation over the glassy one).
+    pub initial_factor: f64,
+    /// The iterations.
+    pub history: Vec<SteadyIteration>,
+    /// The starting indentation.
+    pub indentation: IndentationReport,
+    /// Seconds: the start, factorisations, GMRES (with its residual evaluations), all.
+    pub indentation_seconds: f64,
+    /// Seconds in factorisations of the local tangent.
+    pub factorisation_seconds: f64,
+    /// Seconds in GMRES.
+    pub krylov_seconds: f64,
+    /// Seconds of the whole solve.
+    pub seconds: f64,
+}
+
+/// A cell set up for the steady state: the model, its law wrapped in the [`SteadyLaw`], and
+/// the rows' memory.
+pub struct SteadyCell<'m> {
+    model: &'m mut CellModel,
+    memory: Memory,
+    initial_factor: f64,
+}
+
+/// `E'(ω)/E0` of the branches at `ω` (rad/s).
+fn storage_fraction(fractions: &[f64], times: &[f64], omega: f64) -> f64 {
+    let relaxed = 1.0 - fractions.iter().sum::<f64>();
+    relaxed
+        + fractions
+            .iter()
+            .zip(times)
+            .map(|(e, t)| {
+                let wt2 = (omega * t).powi(2);
+                if wt2.is_finite() {
+                    e * wt2 / (1.0 + wt2)
+                } else {
+                    *e
+                }
+            })
+            .sum::<f64>()
+}
+
+impl<'m> SteadyCell<'m> {
+    /// Sets `model` up for sliding at `speed_um_s` (µm/s): wraps its law in the
+    /// [`SteadyLaw`] (the model keeps it; a model is set up once) and builds the rows.
+    pub fn new(model: &'m mut CellModel, speed_um_s: f64) -> Result<Self, FeError> {
+        if !(speed_um_s.is_finite() && speed_um_s > 0.0) {
+            return Err(FeError::Invalid(format!(
+                "the steady state needs a positive sliding speed (got {speed_um_s} µm/s)"
+            )));
+        }
+        if model.law.name().starts_with(law::NAME_PREFIX) {
+            return Err(FeError::Invalid(
+                "this model is already set up for the steady state".into(),
+            ));
+        }
+        let branches = model.law.maxwell_branches().unwrap_or(crate::MaxwellBranches {
+            fractions: Vec::new(),
+            times_s: Vec::new(),
+        });
+        let omega = 2.0 * std::f64::consts::PI * speed_um_s / model.mesh.width;
+        let initial_factor = storage_fraction(&branches.fractions, &branches.times_s, omega);
+        let inner = std::mem::replace(&mut model.law, Box::new(law::Placeholder));
+        model.law = Box::new(SteadyLaw::new(inner, initial_factor));
+        model.history_len = 4 * law::slot::LEN;
+        if model.has_interface_friction() {
+            return Err(FeError::Invalid(
+                "the steady-state procedure does not model interface friction yet (the contact has µ_i > 0): \
+                 run procedure: Transient, or set the contact's friction to 0"
+                    .into(),
+            ));
+        }
+        let rows = rows::gauss_rows(&model.mesh, |e, gp| model.geometry[e].det[gp])?;
+        let lengths: Vec<f64> = branches.times_s.iter().map(|t| speed_um_s * t).collect();
+        let memory = Memory::new(rows, &branches.fractions, &lengths);
+        Ok(Self {
+            model,
+            memory,
+            initial_factor,
+        })
+    }
+
+    /// The model (its law is the [`SteadyLaw`]).
+    pub fn model(&self) -> &CellModel {
+        self.model
+    }
+
+    /// The rows' memory.
+    pub fn memory(&self) -> &Memory {
+        &self.memory
+    }
+
+    /// Solves for the steady state at mean pressure `pressure` (MPa); `progress` sees every
+    /// Newton iteration.
+    pub fn solve(
+        &mut self,
+        solver: &mut dyn LinearSolver,
+        pressure: f64,
+        settings: &SteadySettings,
+        progress: &mut dyn FnMut(&SteadyIteration),
+    ) -> Result<(CellState, SteadyReport), FeError> {
+        let start = Instant::now();
+        let (mut state, indentation) = indent(self.model, solver, pressure, &settings.indentation)?;
+        let mut report = SteadyReport {
+            indentation_seconds: start.elapsed().as_secs_f64(),
+            indentation,
+            initial_factor: self.initial_factor,
+            factor_range: self.memory.factor_range(),
+            ..SteadyReport::default()
+        };
+        let load = pressure * self.model.mesh.width;
+        // The surface position is the indentation's plus the face's mean motion since.
+        let step = StepLoad {
+            dt: 0.0,
+            shift: state.shift - face_mean(self.model, &state.u),
+            load,
+            ..StepLoad::default()
+        };
+        let mut u = state.u.clone();
+        let tolerance = self.model.contact.as_deref().and_then(|c| c.penetration_tolerance());
+        let max_aug = self.model.contact.as_deref().map_or(0, |c| c.max_augmentations());
+        let mut newton = Newton {
+            model: self.model,
+            memory: &self.memory,
+            state: &mut state,
+            step,
+            settings,
+            report: &mut report,
+            progress,
+        };
+        newton.run(solver, &mut u)?;
+        if let Some(tol) = tolerance {
+            while newton.report.augmentations < max_aug {
+                let at = StepLoad {
+                    shift: step.shift + face_mean(newton.model, &u),
+                    ..step
+                };
+                let (penetration, change) = newton.model.augment(newton.state, &at, &u);
+                if penetration <= tol && change <= MULTIPLIER_TOLERANCE {
+                    break;
+                }
+                newton.report.augmentations += 1;
+                newton.run(solver, &mut u)?;
+            }
+        }
+        // The final evaluation at u: consistent trial S_iso, E and committed M.
+        let mut r = vec![0.0; u.len()];
+        let ev = evaluate(self.model, &self.memory, &mut state, &step, &u, &mut r, None)?;
+        report.relative_residual = norm(&r) / load;
+        report.contact_force = ev.contact_force;
+        report.mu_force = -ev.contact_force[0] / ev.contact_force[1];
+        report.dissipation_force = self.memory.dissipation_force(&state);
+        report.mu_energy = report.dissipation_force / ev.contact_force[1];
+        state.u.copy_from_slice(&u);
+        state.shift = step.shift + face_mean(self.model, &u);
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok((state, report))
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// `R(u)` with the memory consistent with `u`: an element pass for the trial `S_iso`, the rows'
+/// memory, and the evaluation with it (and the local tangent).
+fn evaluate(
+    model: &mut CellModel,
+    memory: &Memory,
+    state: &mut CellState,
+    step: &StepLoad,
+    u: &[f64],
+    r: &mut [f64],
+    tangent: Option<&mut CscMatrix>,
+) -> Result<Evaluation, FeError> {
+    let step = StepLoad {
+        shift: step.shift + face_mean(model, u),
+        ..*step
+    };
+    model.evaluate(state, &step, u, r, None, false)?;
+    memory.update(state);
+    model.evaluate(state, &step, u, r, tangent, false)
+}
+
+/// The mean horizontal displacement of the contact face, µm.
+///
+/// The surface follows it (the gauge of the steady state). The cell is invariant under
+/// relabelling its rows, `u(ξ) → u(ξ + a)` with the surface moved by `−a` (exactly for whole
+/// element shifts), so the surface's position is free up to that symmetry. Tying it to the
+/// face's mean translation keeps the contact where the face is: the relaxed mean shear that
+/// carries the friction force through the block (`τ/G∞` with `G∞ = e∞ G0`, 3.3 µm at the face
+/// of the default scene's 500 µm block) would otherwise drag the whole face along a fixed
+/// surface, far outside the contact's linear range, and Newton would crawl (steps cut to 2 %).
+fn face_mean(model: &CellModel, u: &[f64]) -> f64 {
+    let bottom = &model.mesh.bottom;
+    bottom.iter().map(|&n| model.dofs.value(n, 0, u)).sum::<f64>() / bottom.len().max(1) as f64
+}
+
+/// The residual at trial displacements, for the Jacobian's differences.
+struct TrialResidual<'a, 'b> {
+    model: &'a mut CellModel,
+    memory: &'a Memory,
+    state: &'a mut CellState,
+    step: StepLoad<'b>,
+}
+
+impl Residual for TrialResidual<'_, '_> {
+    fn residual(&mut self, u: &[f64], r: &mut [f64]) -> Result<(), FeError> {
+        evaluate(self.model, self.memory, self.state, &self.step, u, r, None).map(|_| ())
+    }
+}
+
+/// The Newton–Krylov iteration.
+struct Newton<'a, 'b> {
+    model: &'a mut CellModel,
+    memory: &'a Memory,
+    state: &'a mut CellState,
+    step: StepLoad<'b>,
+    settings: &'a SteadySettings,
+    report: &'a mut SteadyReport,
+    progress: &'a mut dyn FnMut(&SteadyIteration),
+}
+
+impl Newton<'_, '_> {
+    /// Newton from `u` until `‖R‖ ≤ tol · p̄W`.
+    fn run(&mut self, solver: &mut dyn LinearSolver, u: &mut [f64]) -> Result<(), FeError> {
+        let n = u.len();
+        let scale = self.step.load;
+        let tol = self.settings.relative_tolerance * scale;
+        let mut r = vec![0.0; n];
+        let mut k = self.model.matrix();
+        let mut ev = evaluate(self.model, self.memory, self.state, &self.step, u, &mut r, Some(&mut k))?;
+        self.report.residual_evaluations += 1;
+        let mut res = norm(&r);
+        let mut last = SteadyIteration {
+            iteration: self.report.iterations,
+            relative_residual: res / scale,
+            mu_force: -ev.contact_force[0] / ev.contact_force[1],
+            ..SteadyIteration::default()
+        };
+        self.record(last);
+        let mut iterations = 0;
+        while res > tol {
+            if iterations >= self.settings.max_iterations {
+                return Err(FeError::Invalid(format!(
+                    "the steady state did not converge in {} Newton iterations (relative residual {:.3e}, \
+                     tolerance {:.1e}); raise numerics.max_iterations or run procedure: Transient",
+                    iterations,
+                    res / scale,
+                    self.settings.relative_tolerance
+                )));
+            }
+            iterations += 1;
+            let t = Instant::now();
+            solver.factorize(&k)?;
+            self.report.factorisation_seconds += t.elapsed().as_secs_f64();
+            let (du, linear) = self.newton_step(solver, u, &r, res, tol)?;
+            // Backtracking on ‖R‖ (Armijo with c = 1e−4).
+            let mut lambda = 1.0;
+            let mut trial = vec![0.0; n];
+            let mut r_trial = vec![0.0; n];
+            loop {
+                for i in 0..n {
+                    trial[i] = u[i] + lambda * du[i];
+                }
+                let ok = evaluate(
+                    self.model,
+                    self.memory,
+                    self.state,
+                    &self.step,
+                    &trial,
+                    &mut r_trial,
+                    None,
+                );
+                self.report.residual_evaluations += 1;
+                tracing::debug!(lambda, trial = norm(&r_trial) / scale, "steady line search");
+                if ok.is_ok() && norm(&r_trial) <= (1.0 - 1e-4 * lambda) * res {
+                    break;
+                }
+                lambda *= 0.5;
+                if lambda < 1e-3 {
+                    return Err(FeError::Invalid(format!(
+                        "the steady-state Newton step found no descent at relative residual {:.3e} (GMRES {} \
+                         iterations); the steady sliding state may not exist at these settings (stick–slip): run \
+                         procedure: Transient",
+                        res / scale,
+                        linear
+                    )));
+                }
+            }
+            u.copy_from_slice(&trial);
+            ev = evaluate(self.model, self.memory, self.state, &self.step, u, &mut r, Some(&mut k))?;
+            self.report.residual_evaluations += 1;
+            res = norm(&r);
+            last = SteadyIteration {
+                iteration: self.report.iterations + 1,
+                relative_residual: res / scale,
+                mu_force: -ev.contact_force[0] / ev.contact_force[1],
+                linear_iterations: linear,
+                step_length: lambda,
+            };
+            self.report.iterations += 1;
+            self.record(last);
+        }
+        Ok(())
+    }
+
+    fn record(&mut self, it: SteadyIteration) {
+        tracing::debug!(
+            iteration = it.iteration,
+            residual = it.relative_residual,
+            mu_force = it.mu_force,
+            gmres = it.linear_iterations,
+            step = it.step_length,
+            "steady-state Newton"
+        );
+        (self.progress)(&it);
+        self.report.history.push(it);
+    }
+
+    /// GMRES on `J δu = −r` preconditioned by the factorised local tangent in `solver`.
+    fn newton_step(
+        &mut self,
+        solver: &mut dyn LinearSolver,
+        u: &[f64],
+        r: &[f64],
+        res: f64,
+        tol: f64,
+    ) -> Result<(Vec<f64>, usize), FeError> {
+        let n = u.len();
+        let t = Instant::now();
+        // Inexact Newton: no tighter than the Newton tolerance needs.
+        let rtol = self.settings.linear_tolerance.max(0.1 * tol / res).min(0.5);
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| -r[i]);
+        let mut x = Mat::<f64>::zeros(n, 1);
+        let mut system = TrialResidual {
+            model: self.model,
+            memory: self.memory,
+            state: self.state,
+            step: self.step,
+        };
+        let jac = Jacobian::new(&mut system, u, r);
+        let pre = LocalTangent::new(solver, n);
+        let op = RightPreconditioned {
+            jacobian: &jac,
+            preconditioner: &pre,
+        };
+        let mut z = Mat::<f64>::zeros(n, 1);
+        let outcome = faer_gmres::restarted_gmres(
+            &op,
+            b.as_ref(),
+            z.as_mut(),
+            self.settings.restart,
+            self.settings.max_restarts,
+            rtol,
+            0.0,
+            None,
+            Par::Seq,
+        );
+        {
+            use faer::matrix_free::LinOp as _;
+            let mut mem = faer::dyn_stack::MemBuffer::new(faer::dyn_stack::StackReq::EMPTY);
+            pre.apply(
+                x.as_mut(),
+                z.as_ref(),
+                Par::Seq,
+                faer::dyn_stack::MemStack::new(&mut mem),
+            );
+        }
+        let (evaluations, failure) = jac.finish();
+        self.report.residual_evaluations += evaluations;
+        self.report.krylov_seconds += t.elapsed().as_secs_f64();
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        let iterations = match outcome {
+            Ok((_, it)) => it,
+            Err(e) => {
+                tracing::debug!("steady-state GMRES stopped above its tolerance: {e}");
+                self.settings.restart * self.settings.max_restarts
+            }
+        };
+        self.report.linear_iterations += iterations;
+        let du: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+        if !du.iter().all(|v| v.is_finite()) {
+            return Err(FeError::Invalid(
+                "the steady-state Newton step is not finite (the local tangent failed as a preconditioner)".into(),
+            ));
+        }
+        Ok((du, iterations))
+    }
+}
