@@ -437,6 +437,31 @@ impl Newton<'_, '_> {
         self.report.history.push(it);
     }
 
+    /// `g = ∂R/∂s` at `u` (central difference in the surface position) and the gauge weights
+    /// `c` (`c·u` = the face's mean horizontal displacement).
+    fn gauge_derivative(&mut self, u: &[f64]) -> Result<(Vec<f64>, Vec<f64>), FeError> {
+        let n = u.len();
+        let delta = 1e-6 * self.model.mesh.contact_size;
+        let (mut plus, mut minus) = (vec![0.0; n], vec![0.0; n]);
+        for (sign, out) in [(1.0, &mut plus), (-1.0, &mut minus)] {
+            let moved = StepLoad {
+                shift: self.step.shift + sign * delta,
+                ..self.step
+            };
+            evaluate(self.model, self.memory, self.state, &moved, u, out, None)?;
+            self.report.residual_evaluations += 1;
+        }
+        let g = plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * delta)).collect();
+        let mut c = vec![0.0; n];
+        let bottom = &self.model.mesh.bottom;
+        for &node in bottom {
+            for &(d, w) in &self.model.dofs.node_dofs[node][0] {
+                c[d] += w / bottom.len() as f64;
+            }
+        }
+        Ok((g, c))
+    }
+
     /// GMRES on `J δu = −r` preconditioned by the factorised local tangent in `solver`.
     fn newton_step(
         &mut self,
@@ -452,53 +477,55 @@ impl Newton<'_, '_> {
         let rtol = self.settings.linear_tolerance.max(0.1 * tol / res).min(0.5);
         let b = Mat::<f64>::from_fn(n, 1, |i, _| -r[i]);
         let mut x = Mat::<f64>::zeros(n, 1);
+        let (g, c) = self.gauge_derivative(u)?;
         let mut system = TrialResidual {
             model: self.model,
             memory: self.memory,
             state: self.state,
             step: self.step,
         };
+        use faer::matrix_free::LinOp as _;
         let jac = Jacobian::new(&mut system, u, r);
-        let pre = LocalTangent::new(solver, n);
+        let pre = LocalTangent::new(solver, n).with_gauge(&g, c)?;
         let op = RightPreconditioned {
             jacobian: &jac,
             preconditioner: &pre,
         };
         let mut z = Mat::<f64>::zeros(n, 1);
-        let outcome = faer_gmres::restarted_gmres(
-            &op,
-            b.as_ref(),
-            z.as_mut(),
-            self.settings.restart,
-            self.settings.max_restarts,
-            rtol,
-            0.0,
-            None,
-            Par::Seq,
-        );
-        {
-            use faer::matrix_free::LinOp as _;
-            let mut mem = faer::dyn_stack::MemBuffer::new(faer::dyn_stack::StackReq::EMPTY);
-            pre.apply(
-                x.as_mut(),
-                z.as_ref(),
-                Par::Seq,
-                faer::dyn_stack::MemStack::new(&mut mem),
-            );
+        let b_norm = norm(r);
+        let mut iterations = 0;
+        let mut converged = false;
+        let mut true_residual = f64::INFINITY;
+        let mut mem = faer::dyn_stack::MemBuffer::new(faer::dyn_stack::StackReq::EMPTY);
+        let mut az = Mat::<f64>::zeros(n, 1);
+        // GMRES's own residual is the Arnoldi estimate, which the difference quotients' small
+        // non-linearity can carry far from the truth (measured: 3e−4 claimed, 480 true, on B
+        // with the 500 µm block); every cycle ends with the true residual, and the next starts
+        // from it.
+        for _ in 0..self.settings.max_restarts {
+            let cycle = faer_gmres::gmres(&op, b.as_ref(), z.as_mut(), self.settings.restart, rtol, 0.0, None, Par::Seq);
+            iterations += match &cycle {
+                Ok((_, it)) => *it,
+                Err(_) => self.settings.restart,
+            };
+            op.apply(az.as_mut(), z.as_ref(), Par::Seq, faer::dyn_stack::MemStack::new(&mut mem));
+            true_residual = (0..n).map(|i| (az[(i, 0)] - b[(i, 0)]).powi(2)).sum::<f64>().sqrt() / b_norm;
+            tracing::debug!(iterations, true_residual, claimed = ?cycle.as_ref().map(|c| c.0 / b_norm).ok(), "steady-state GMRES cycle");
+            if true_residual <= rtol {
+                converged = true;
+                break;
+            }
         }
+        pre.apply(x.as_mut(), z.as_ref(), Par::Seq, faer::dyn_stack::MemStack::new(&mut mem));
         let (evaluations, failure) = jac.finish();
         self.report.residual_evaluations += evaluations;
         self.report.krylov_seconds += t.elapsed().as_secs_f64();
         if let Some(e) = failure {
             return Err(e);
         }
-        let iterations = match outcome {
-            Ok((_, it)) => it,
-            Err(e) => {
-                tracing::debug!("steady-state GMRES stopped above its tolerance: {e}");
-                self.settings.restart * self.settings.max_restarts
-            }
-        };
+        if !converged {
+            tracing::debug!(true_residual, "steady-state GMRES stopped above its tolerance");
+        }
         self.report.linear_iterations += iterations;
         let du: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
         if !du.iter().all(|v| v.is_finite()) {
