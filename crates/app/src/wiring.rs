@@ -75,7 +75,9 @@ fn validate_procedure(scene: &Scene) -> Result<(), AppError> {
              state: remove the procedure key"
         )));
     }
-    if scene.procedure() == Procedure::SteadyState && scene.loading.speed_mm_s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+    if scene.procedure() == Procedure::SteadyState
+        && scene.loading.speed_mm_s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+    {
         return Err(AppError::Invalid(
             "procedure: SteadyState needs loading.speed_mm_s > 0 (an indentation is run with procedure: Transient)"
                 .into(),

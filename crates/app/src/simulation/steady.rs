@@ -63,6 +63,7 @@ impl Simulation {
         ind.factorisation_seconds += report.factorisation_seconds;
         ind.solve_seconds += report.krylov_seconds;
         ind.augmentations += report.augmentations;
+        ind.loose_solves += usize::from(report.loose);
         let mut summary = self.summary(&contact, &ind, None);
         summary.procedure = "SteadyState";
         summary.steady_state = Some(steady);

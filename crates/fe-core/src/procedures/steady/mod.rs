@@ -41,7 +41,9 @@ use faer::{Mat, Par};
 use crate::error::FeError;
 use crate::linear_solver::LinearSolver;
 use crate::model::{CellModel, Evaluation};
-use crate::procedures::indentation::{indent, IndentationReport, IndentationSettings, MULTIPLIER_TOLERANCE};
+use crate::procedures::indentation::{
+    indent, max_penetration, IndentationReport, IndentationSettings, MULTIPLIER_TOLERANCE,
+};
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
 use krylov::{Jacobian, LocalTangent, Residual, RightPreconditioned};
@@ -115,6 +117,8 @@ pub struct SteadyReport {
     pub augmentations: usize,
     /// Final `‖R‖₂ / (p̄ W)`.
     pub relative_residual: f64,
+    /// Accepted with the residual above its tolerance (at most 100×: round-off floor).
+    pub loose: bool,
     /// Smallest and largest local factor `g` (the preconditioner's modulus over G0).
     pub factor_range: (f64, f64),
     /// The starting factor (storage modulus at the excitation over the glassy one).
@@ -249,17 +253,23 @@ impl<'m> SteadyCell<'m> {
         };
         newton.run(solver, &mut u)?;
         if let Some(tol) = tolerance {
+            // Uzawa updates, each followed by a Newton solve, until the penetration meets the
+            // law's tolerance and the multipliers have settled (as the indentation does).
             while newton.report.augmentations < max_aug {
                 let at = StepLoad {
                     shift: step.shift + face_mean(newton.model, &u),
                     ..step
                 };
-                let (penetration, change) = newton.model.augment(newton.state, &at, &u);
-                if penetration <= tol && change <= MULTIPLIER_TOLERANCE {
+                let (_, change) = newton.model.augment(newton.state, &at, &u);
+                newton.run(solver, &mut u)?;
+                newton.report.augmentations += 1;
+                let at = StepLoad {
+                    shift: step.shift + face_mean(newton.model, &u),
+                    ..step
+                };
+                if max_penetration(newton.model, newton.state, &at, &u) <= tol && change <= MULTIPLIER_TOLERANCE {
                     break;
                 }
-                newton.report.augmentations += 1;
-                newton.run(solver, &mut u)?;
             }
         }
         // The final evaluation at u: consistent trial S_iso, E and committed M.
@@ -398,6 +408,18 @@ impl Newton<'_, '_> {
                 }
                 lambda *= 0.5;
                 if lambda < 1e-3 {
+                    if res <= 1e2 * tol {
+                        // Round-off floor (a near-incompressible rubber's forces are K times
+                        // its strains): accepted, counted and warned about, as the transient
+                        // does.
+                        self.report.loose = true;
+                        tracing::warn!(
+                            "the steady state stalled at relative residual {:.2e} (tolerance {:.1e}): accepted",
+                            res / scale,
+                            self.settings.relative_tolerance
+                        );
+                        return Ok(());
+                    }
                     return Err(FeError::Invalid(format!(
                         "the steady-state Newton step found no descent at relative residual {:.3e} (GMRES {} \
                          iterations); the steady sliding state may not exist at these settings (stick–slip): run \
@@ -503,12 +525,26 @@ impl Newton<'_, '_> {
         // with the 500 µm block); every cycle ends with the true residual, and the next starts
         // from it.
         for _ in 0..self.settings.max_restarts {
-            let cycle = faer_gmres::gmres(&op, b.as_ref(), z.as_mut(), self.settings.restart, rtol, 0.0, None, Par::Seq);
+            let cycle = faer_gmres::gmres(
+                &op,
+                b.as_ref(),
+                z.as_mut(),
+                self.settings.restart,
+                rtol,
+                0.0,
+                None,
+                Par::Seq,
+            );
             iterations += match &cycle {
                 Ok((_, it)) => *it,
                 Err(_) => self.settings.restart,
             };
-            op.apply(az.as_mut(), z.as_ref(), Par::Seq, faer::dyn_stack::MemStack::new(&mut mem));
+            op.apply(
+                az.as_mut(),
+                z.as_ref(),
+                Par::Seq,
+                faer::dyn_stack::MemStack::new(&mut mem),
+            );
             true_residual = (0..n).map(|i| (az[(i, 0)] - b[(i, 0)]).powi(2)).sum::<f64>().sqrt() / b_norm;
             tracing::debug!(iterations, true_residual, claimed = ?cycle.as_ref().map(|c| c.0 / b_norm).ok(), "steady-state GMRES cycle");
             if true_residual <= rtol {
@@ -516,7 +552,12 @@ impl Newton<'_, '_> {
                 break;
             }
         }
-        pre.apply(x.as_mut(), z.as_ref(), Par::Seq, faer::dyn_stack::MemStack::new(&mut mem));
+        pre.apply(
+            x.as_mut(),
+            z.as_ref(),
+            Par::Seq,
+            faer::dyn_stack::MemStack::new(&mut mem),
+        );
         let (evaluations, failure) = jac.finish();
         self.report.residual_evaluations += evaluations;
         self.report.krylov_seconds += t.elapsed().as_secs_f64();

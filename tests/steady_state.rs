@@ -1,0 +1,170 @@
+//! The steady state in the surface frame (`procedure: SteadyState`, issue #13) against closed
+//! forms, the spectral (small-strain, half-plane) steady-sliding solver and itself.
+//!
+//! * Small strain (`scenes/verification/one_term_full_contact.ron`: one-term rubber,
+//!   E∞ = 10 MPa, E₁ = 90 MPa, sine λ = 100 µm, v = 10 mm/s): in full contact (A = 0.05 µm,
+//!   p̄ = 1 MPa) µ against `(kA)² E*''/(4 p̄)` for ω0τ = 0.3, 1, 3; in partial contact
+//!   (A = 0.2 µm, p̄ = 0.15 MPa) µ and the contact fraction against the spectral solver.
+//! * Finite strain: µ does not depend on the block height (B at 25 °C on the scenes' 55.55 µm
+//!   block and on the study's 500 µm one), the glassy cell closes its energy balance.
+//! * What it cannot do stops with a message that names it (Coulomb interface, spectral
+//!   estimator, no speed).
+
+use std::path::PathBuf;
+
+use hysfric::{Scene, Simulation};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scene(rel: &str, set: &[String]) -> Scene {
+    Scene::load(&root().join(rel), set).expect("scene loads")
+}
+
+/// `(µ_force, µ_energy, contact fraction)` of a steady-state run.
+fn steady(rel: &str, set: &[String]) -> (f64, f64, f64) {
+    let r = Simulation::new(scene(rel, set))
+        .expect("model builds")
+        .run()
+        .expect("steady state converges");
+    assert_eq!(r.summary.procedure, "SteadyState");
+    let s = r.summary.steady_state.as_ref().expect("steady-state summary");
+    assert!(s.relative_residual < 1e-6, "residual {}", s.relative_residual);
+    (s.mu_force, s.mu_energy, r.summary.contact_fraction)
+}
+
+const ONE_TERM: &str = "scenes/verification/one_term_full_contact.ron";
+
+/// `(kA)² Im E*(ω0)/(4 p̄)`: the plane-strain modulus `4G(3K + G)/(3K + 4G)` of the one-term
+/// rubber at `ω0τ`.
+fn full_contact_mu(omega_tau: f64, amplitude: f64, pressure: f64) -> f64 {
+    let (g0, bulk) = (100.0 / 3.0, 20000.0);
+    // G = G0 (e∞ + e₁ iωτ/(1 + iωτ)), complex as (re, im).
+    let d = 1.0 + omega_tau * omega_tau;
+    let (gr, gi) = (g0 * (0.1 + 0.9 * omega_tau * omega_tau / d), g0 * 0.9 * omega_tau / d);
+    // E* = 4G(3K + G)/(3K + 4G)
+    let (nr, ni) = (
+        4.0 * (gr * (3.0 * bulk + gr) - gi * gi),
+        4.0 * (gi * (3.0 * bulk + gr) + gr * gi),
+    );
+    let (dr, di) = (3.0 * bulk + 4.0 * gr, 4.0 * gi);
+    let e_im = (ni * dr - nr * di) / (dr * dr + di * di);
+    let k = 2.0 * std::f64::consts::PI / 100.0;
+    (k * amplitude).powi(2) * e_im / (4.0 * pressure)
+}
+
+#[test]
+fn full_contact_matches_the_closed_form_across_the_transition() {
+    let omega0 = 2.0 * std::f64::consts::PI * 1e4 / 100.0;
+    for omega_tau in [0.3, 1.0, 3.0] {
+        let tau = omega_tau / omega0;
+        let set = vec![format!("material.prony=[(fraction: 0.9, tau_s: {tau:e})]")];
+        let (mu_f, mu_e, fraction) = steady(ONE_TERM, &set);
+        let exact = full_contact_mu(omega_tau, 0.05, 1.0);
+        for (name, mu) in [("µ_force", mu_f), ("µ_energy", mu_e)] {
+            assert!(
+                ((mu - exact) / exact).abs() < 5e-3,
+                "ω0τ = {omega_tau}: {name} {mu:.6e} against {exact:.6e}"
+            );
+        }
+        assert!((fraction - 1.0).abs() < 5e-3, "contact fraction {fraction}");
+    }
+}
+
+#[test]
+fn partial_contact_matches_the_spectral_solver() {
+    let set: Vec<String> = [
+        "surface=Sine(wavelength_um: 100.0, amplitude_um: 0.2)",
+        "loading.pressure_mpa=0.15",
+        "mesh.contact_size_um=0.25",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let (mu_f, mu_e, fraction) = steady(ONE_TERM, &set);
+    let mut spectral_set = set.clone();
+    spectral_set.push("estimator=Spectral(points: 8192)".into());
+    let mut sc = scene(ONE_TERM, &spectral_set);
+    sc.procedure = None;
+    let dir = std::env::temp_dir().join(format!("hysfric-steady-spectral-{}", std::process::id()));
+    let sp = hysfric::spectral_cmd::run(&sc, 8192, &dir).expect("spectral solve");
+    let _ = std::fs::remove_dir_all(&dir);
+    // Measured: µ_force −0.47 %, µ_energy −0.63 % (its closure −0.16 %).
+    for (name, mu, tolerance) in [("µ_force", mu_f, 5e-3), ("µ_energy", mu_e, 1e-2)] {
+        let dev = (mu - sp.mu_spectral) / sp.mu_spectral;
+        assert!(
+            dev.abs() < tolerance,
+            "{name} {mu:.6e} against spectral {:.6e}",
+            sp.mu_spectral
+        );
+    }
+    let dev = (fraction - sp.contact_fraction) / sp.contact_fraction;
+    assert!(
+        dev.abs() < 5e-3,
+        "contact fraction {fraction} against {}",
+        sp.contact_fraction
+    );
+}
+
+#[test]
+fn near_incompressible_rubber_still_matches_the_closed_form() {
+    // K/G0 = 3·10⁴ (ν = 0.99998).
+    let set = vec!["material.base=NeoHooke(c10_mpa: 16.666666666666668, bulk_mpa: 1e6)".to_string()];
+    let (mu_f, _, _) = steady(ONE_TERM, &set);
+    let exact = full_contact_mu(1.0, 0.05, 1.0);
+    // The closed form with K = 2·10⁴ differs from K → ∞ by 0.01 %.
+    assert!(
+        ((mu_f - exact) / exact).abs() < 5e-3,
+        "µ_force {mu_f:.6e} against {exact:.6e}"
+    );
+}
+
+#[test]
+fn mu_does_not_depend_on_the_block_height() {
+    let short = steady("scenes/paper/B_25C_joint40.ron", &["procedure=SteadyState".into()]);
+    let tall = steady(
+        "scenes/paper/B_25C_joint40.ron",
+        &["procedure=SteadyState".into(), "block.height_um=500.0".into()],
+    );
+    assert!(
+        ((tall.0 - short.0) / short.0).abs() < 1e-3,
+        "{short:?} against {tall:?}"
+    );
+}
+
+#[test]
+fn glassy_and_rubbery_cells_close_their_energy_balance() {
+    // A at −50 °C (contact 3.8 % of the period, 38 elements across it) and at 150 °C.
+    for (name, mesh) in [("A_m50C_joint40", "0.1"), ("A_150C_joint40", "0.5")] {
+        let (mu_f, mu_e, _) = steady(
+            &format!("scenes/paper/{name}.ron"),
+            &["procedure=SteadyState".into(), format!("mesh.contact_size_um={mesh}")],
+        );
+        assert!(
+            ((mu_e - mu_f) / mu_f).abs() < 1e-2,
+            "{name}: µ_force {mu_f} µ_energy {mu_e}"
+        );
+    }
+}
+
+#[test]
+fn what_the_steady_state_cannot_do_is_refused_by_name() {
+    let interface = Simulation::new(scene(
+        "scenes/paper/A_25C_storage10.ron",
+        &["procedure=SteadyState".into(), "mesh.contact_size_um=1.0".into()],
+    ))
+    .and_then(|s| s.run());
+    let msg = interface.err().expect("a Coulomb interface is refused").to_string();
+    assert!(msg.contains("interface friction") && msg.contains("Transient"), "{msg}");
+    let spectral = Scene::load(&root().join(ONE_TERM), &["estimator=Spectral(points: 1024)".into()]);
+    let spectral = spectral.and_then(|s| hysfric::dispatch::run_scene(s, &std::env::temp_dir()).map(|_| ()));
+    let msg = spectral
+        .err()
+        .expect("the procedure key with the spectral estimator")
+        .to_string();
+    assert!(msg.contains("procedure") && msg.contains("spectral"), "{msg}");
+    let still = Simulation::new(scene(ONE_TERM, &["loading.speed_mm_s=0.0".into()]));
+    let msg = still.err().expect("a steady state without speed").to_string();
+    assert!(msg.contains("speed_mm_s"), "{msg}");
+}
