@@ -109,19 +109,11 @@ impl LinOp<f64> for Jacobian<'_> {
     }
 }
 
-/// The factorised local tangent as a preconditioner, with the gauge's rank-one term.
-///
-/// The surface follows the face's mean translation `c·u` ([`super::face_mean`]), so the
-/// Jacobian is `J + g cᵀ` with `g = ∂R/∂s`. Without that term the local tangent resists a
-/// translation of the face with the contact's tangential stiffness, which the gauge cancels:
-/// `J M⁻¹` then has an eigenvalue far below the rest, and GMRES's Arnoldi estimate of its
-/// residual parted from the true one by 10⁴ (B with a 500 µm block). Sherman–Morrison:
-/// `(K + g cᵀ)⁻¹ b = K⁻¹b − w (cᵀK⁻¹b)/(1 + cᵀw)`, `w = K⁻¹ g`.
+/// The factorised local tangent as a preconditioner.
 pub struct LocalTangent<'a> {
     solver: Mutex<&'a mut dyn LinearSolver>,
     n: usize,
     rhs: Mutex<(Vec<f64>, Vec<f64>)>,
-    gauge: Option<(Vec<f64>, Vec<f64>, f64)>,
 }
 
 impl std::fmt::Debug for LocalTangent<'_> {
@@ -137,22 +129,7 @@ impl<'a> LocalTangent<'a> {
             solver: Mutex::new(solver),
             n,
             rhs: Mutex::new((vec![0.0; n], vec![0.0; n])),
-            gauge: None,
         }
-    }
-
-    /// Adds the rank-one term `g cᵀ` (`g = ∂R/∂s`, `c` the gauge's weights).
-    pub fn with_gauge(mut self, g: &[f64], c: Vec<f64>) -> Result<Self, FeError> {
-        let mut w = vec![0.0; self.n];
-        {
-            let mut solver = self.solver.lock().unwrap_or_else(|p| p.into_inner());
-            solver.solve(g, &mut w)?;
-        }
-        let denominator = 1.0 + c.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
-        if denominator.abs() > 1e-12 {
-            self.gauge = Some((w, c, denominator));
-        }
-        Ok(self)
     }
 }
 
@@ -174,10 +151,6 @@ impl LinOp<f64> for LocalTangent<'_> {
             (0..self.n).for_each(|i| b[i] = rhs[(i, col)]);
             if solver.solve(b, x).is_err() {
                 x.iter_mut().for_each(|v| *v = f64::NAN);
-            }
-            if let Some((w, c, denominator)) = &self.gauge {
-                let factor = c.iter().zip(x.iter()).map(|(a, b)| a * b).sum::<f64>() / denominator;
-                x.iter_mut().zip(w).for_each(|(xi, wi)| *xi -= factor * wi);
             }
             (0..self.n).for_each(|i| out[(i, col)] = x[i]);
         }

@@ -459,31 +459,6 @@ impl Newton<'_, '_> {
         self.report.history.push(it);
     }
 
-    /// `g = ∂R/∂s` at `u` (central difference in the surface position) and the gauge weights
-    /// `c` (`c·u` = the face's mean horizontal displacement).
-    fn gauge_derivative(&mut self, u: &[f64]) -> Result<(Vec<f64>, Vec<f64>), FeError> {
-        let n = u.len();
-        let delta = 1e-6 * self.model.mesh.contact_size;
-        let (mut plus, mut minus) = (vec![0.0; n], vec![0.0; n]);
-        for (sign, out) in [(1.0, &mut plus), (-1.0, &mut minus)] {
-            let moved = StepLoad {
-                shift: self.step.shift + sign * delta,
-                ..self.step
-            };
-            evaluate(self.model, self.memory, self.state, &moved, u, out, None)?;
-            self.report.residual_evaluations += 1;
-        }
-        let g = plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * delta)).collect();
-        let mut c = vec![0.0; n];
-        let bottom = &self.model.mesh.bottom;
-        for &node in bottom {
-            for &(d, w) in &self.model.dofs.node_dofs[node][0] {
-                c[d] += w / bottom.len() as f64;
-            }
-        }
-        Ok((g, c))
-    }
-
     /// GMRES on `J δu = −r` preconditioned by the factorised local tangent in `solver`.
     fn newton_step(
         &mut self,
@@ -499,7 +474,6 @@ impl Newton<'_, '_> {
         let rtol = self.settings.linear_tolerance.max(0.1 * tol / res).min(0.5);
         let b = Mat::<f64>::from_fn(n, 1, |i, _| -r[i]);
         let mut x = Mat::<f64>::zeros(n, 1);
-        let (g, c) = self.gauge_derivative(u)?;
         let mut system = TrialResidual {
             model: self.model,
             memory: self.memory,
@@ -508,7 +482,7 @@ impl Newton<'_, '_> {
         };
         use faer::matrix_free::LinOp as _;
         let jac = Jacobian::new(&mut system, u, r);
-        let pre = LocalTangent::new(solver, n).with_gauge(&g, c)?;
+        let pre = LocalTangent::new(solver, n);
         let op = RightPreconditioned {
             jacobian: &jac,
             preconditioner: &pre,
@@ -520,10 +494,10 @@ impl Newton<'_, '_> {
         let mut true_residual = f64::INFINITY;
         let mut mem = faer::dyn_stack::MemBuffer::new(faer::dyn_stack::StackReq::EMPTY);
         let mut az = Mat::<f64>::zeros(n, 1);
-        // GMRES's own residual is the Arnoldi estimate, which the difference quotients' small
-        // non-linearity can carry far from the truth (measured: 3e−4 claimed, 480 true, on B
-        // with the 500 µm block); every cycle ends with the true residual, and the next starts
-        // from it.
+        // GMRES's own residual is the Arnoldi estimate, which the difference quotients' error
+        // can carry far from the truth (measured: 3e−4 claimed, 480 true, on B with the 500 µm
+        // block); every cycle ends with the true residual, and a step that would not descend
+        // restarts from it.
         for _ in 0..self.settings.max_restarts {
             let cycle = faer_gmres::gmres(
                 &op,
@@ -547,7 +521,10 @@ impl Newton<'_, '_> {
             );
             true_residual = (0..n).map(|i| (az[(i, 0)] - b[(i, 0)]).powi(2)).sum::<f64>().sqrt() / b_norm;
             tracing::debug!(iterations, true_residual, claimed = ?cycle.as_ref().map(|c| c.0 / b_norm).ok(), "steady-state GMRES cycle");
-            if true_residual <= rtol {
+            // A step whose true residual is below half the right-hand side still descends (the
+            // line search takes it); near convergence the difference quotients' round-off is
+            // itself of the order of a tiny right-hand side, and restarting there buys nothing.
+            if true_residual <= rtol || (cycle.is_ok() && true_residual <= 0.5) {
                 converged = true;
                 break;
             }
