@@ -155,13 +155,12 @@ fn what_the_steady_state_cannot_do_is_refused_by_name() {
         &["procedure=SteadyState".into(), "mesh.contact_size_um=1.0".into()],
     ))
     .and_then(|s| s.run());
-    let msg = interface.err().expect("a Coulomb interface is refused").to_string();
+    let msg = interface.expect_err("a Coulomb interface is refused").to_string();
     assert!(msg.contains("interface friction") && msg.contains("Transient"), "{msg}");
     let spectral = Scene::load(&root().join(ONE_TERM), &["estimator=Spectral(points: 1024)".into()]);
     let spectral = spectral.and_then(|s| hysfric::dispatch::run_scene(s, &std::env::temp_dir()).map(|_| ()));
     let msg = spectral
-        .err()
-        .expect("the procedure key with the spectral estimator")
+        .expect_err("the procedure key with the spectral estimator")
         .to_string();
     assert!(msg.contains("procedure") && msg.contains("spectral"), "{msg}");
     let still = Simulation::new(scene(ONE_TERM, &["loading.speed_mm_s=0.0".into()]));

@@ -109,27 +109,6 @@ impl RowTranslation {
     }
 }
 
-impl RowTranslation {
-    /// Per free unknown, the mean of component `c` over its node row (µm) where the unknown is
-    /// a node's own component `c`, else 0: the x-independent part of a field, e.g. the block's
-    /// mean shear under the friction force.
-    pub fn row_mean_profile(&self, dofs: &DofMap, u: &[f64], c: usize) -> Vec<f64> {
-        let mut out = vec![0.0; u.len()];
-        for row in &self.rows {
-            if row.is_empty() {
-                continue;
-            }
-            let mean = row.iter().map(|&n| dofs.value(n, c, u)).sum::<f64>() / row.len() as f64;
-            for &node in row {
-                if let Some(d) = dofs.own(node, c) {
-                    out[d] = mean;
-                }
-            }
-        }
-        out
-    }
-}
-
 /// Writes the nodal displacement `v` into the node's own unknowns (not into shared ones).
 fn assign(dofs: &DofMap, node: usize, v: [f64; 2], out: &mut [f64]) {
     for (c, value) in v.into_iter().enumerate() {
