@@ -139,10 +139,11 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
             MIN_STEPS_PER_CONTACT
         ))
     );
-    let _ = writeln!(
+    material_line(
         out,
-        "material  at v/λ = {:.4} Hz: E' = {:.4} MPa, tan δ = {:.4}",
-        sl.excitation_hz, sl.storage_at_excitation_mpa, sl.tan_delta_at_excitation
+        sl.excitation_hz,
+        sl.storage_at_excitation_mpa,
+        sl.tan_delta_at_excitation,
     );
     let _ = writeln!(
         out,
@@ -156,6 +157,14 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
         sl.slide_increment_um,
         sl.sliding_newton_iterations,
         sl.sliding_failed_newton_iterations
+    );
+}
+
+/// The material's small-strain response at the excitation frequency `hz`.
+fn material_line(out: &mut String, hz: f64, storage_mpa: f64, tan_delta: f64) {
+    let _ = writeln!(
+        out,
+        "material  at v/λ = {hz:.4} Hz: E' = {storage_mpa:.4} MPa, tan δ = {tan_delta:.4}"
     );
 }
 
@@ -174,10 +183,11 @@ fn steady_lines(out: &mut String, st: &SteadySummary) {
         st.elements_per_contact,
         st.relative_residual
     );
-    let _ = writeln!(
+    material_line(
         out,
-        "material  at v/λ = {:.4} Hz: E' = {:.4} MPa, tan δ = {:.4}",
-        st.excitation_hz, st.storage_at_excitation_mpa, st.tan_delta_at_excitation
+        st.excitation_hz,
+        st.storage_at_excitation_mpa,
+        st.tan_delta_at_excitation,
     );
     let _ = writeln!(
         out,
