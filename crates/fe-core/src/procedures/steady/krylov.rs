@@ -6,7 +6,7 @@
 use std::sync::Mutex;
 
 use faer::dyn_stack::{MemStack, StackReq};
-use faer::matrix_free::{LinOp, Precond};
+use faer::matrix_free::LinOp;
 use faer::{MatMut, MatRef, Par};
 
 use crate::error::FeError;
@@ -21,6 +21,8 @@ pub trait Residual: Send {
 struct JacobianInner<'a> {
     system: &'a mut dyn Residual,
     u: Vec<f64>,
+    /// The displacement scale of the differences, `1e−3 + ‖u‖∞` (µm).
+    u_scale: f64,
     r0: Vec<f64>,
     trial: Vec<f64>,
     r: Vec<f64>,
@@ -47,6 +49,7 @@ impl<'a> Jacobian<'a> {
         Self {
             inner: Mutex::new(JacobianInner {
                 system,
+                u_scale: 1e-3 + u.iter().fold(0.0f64, |a, &b| a.max(b.abs())),
                 u: u.to_vec(),
                 r0: r0.to_vec(),
                 trial: vec![0.0; n],
@@ -85,10 +88,9 @@ impl LinOp<f64> for Jacobian<'_> {
                 (0..self.n).for_each(|i| out[(i, col)] = fill);
                 continue;
             }
-            let u_max = inner.u.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
             // ε ‖v‖∞ ≈ 1e−7 of the displacement scale: the difference's truncation and
             // round-off errors balance near √(machine ε).
-            let eps = 1e-7 * (1e-3 + u_max) / v_max;
+            let eps = 1e-7 * inner.u_scale / v_max;
             for i in 0..self.n {
                 inner.trial[i] = inner.u[i] + eps * rhs[(i, col)];
             }
@@ -159,8 +161,6 @@ impl LinOp<f64> for LocalTangent<'_> {
         self.apply(out, rhs, par, stack);
     }
 }
-
-impl Precond<f64> for LocalTangent<'_> {}
 
 /// `J M⁻¹`: right preconditioning, so that GMRES minimises the true residual `‖b − J x‖`
 /// (left preconditioning would weigh it by `M⁻¹`, whose glassy local tangent shrinks the

@@ -256,17 +256,11 @@ impl<'m> SteadyCell<'m> {
             // Uzawa updates, each followed by a Newton solve, until the penetration meets the
             // law's tolerance and the multipliers have settled (as the indentation does).
             while newton.report.augmentations < max_aug {
-                let at = StepLoad {
-                    shift: step.shift + face_mean(newton.model, &u),
-                    ..step
-                };
+                let at = gauged(newton.model, &step, &u);
                 let (_, change) = newton.model.augment(newton.state, &at, &u);
                 newton.run(solver, &mut u)?;
                 newton.report.augmentations += 1;
-                let at = StepLoad {
-                    shift: step.shift + face_mean(newton.model, &u),
-                    ..step
-                };
+                let at = gauged(newton.model, &step, &u);
                 if max_penetration(newton.model, newton.state, &at, &u) <= tol && change <= MULTIPLIER_TOLERANCE {
                     break;
                 }
@@ -281,7 +275,7 @@ impl<'m> SteadyCell<'m> {
         report.dissipation_force = self.memory.dissipation_force(&state);
         report.mu_energy = report.dissipation_force / ev.contact_force[1];
         state.u.copy_from_slice(&u);
-        state.shift = step.shift + face_mean(self.model, &u);
+        state.shift = gauged(self.model, &step, &u).shift;
         report.seconds = start.elapsed().as_secs_f64();
         Ok((state, report))
     }
@@ -302,13 +296,19 @@ fn evaluate(
     r: &mut [f64],
     tangent: Option<&mut CscMatrix>,
 ) -> Result<Evaluation, FeError> {
-    let step = StepLoad {
-        shift: step.shift + face_mean(model, u),
-        ..*step
-    };
+    let step = gauged(model, step, u);
     model.evaluate(state, &step, u, r, None, false)?;
     memory.update(state);
     model.evaluate(state, &step, u, r, tangent, false)
+}
+
+/// `step` with the surface moved along with the face's mean displacement at `u` (the gauge,
+/// [`face_mean`]).
+fn gauged<'a>(model: &CellModel, step: &StepLoad<'a>, u: &[f64]) -> StepLoad<'a> {
+    StepLoad {
+        shift: step.shift + face_mean(model, u),
+        ..*step
+    }
 }
 
 /// The mean horizontal displacement of the contact face, µm.
