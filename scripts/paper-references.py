@@ -21,7 +21,7 @@ for summary in sorted(src.glob("preview_*/summary.json")):
         "mu_energy": s["mu_energy"],
         "contact_fraction": s["contact_fraction"],
         "penetration_um": s["penetration_um"],
-        "steady": s["steady"],
+        **({"steady": s["steady"]} if "steady" in s else {"procedure": s["procedure"]}),
         "wall_s": round(s["wall_s"], 1),
     }
 print(json.dumps({

@@ -1,7 +1,8 @@
 //! The shipped paper scenes (scenes/paper/*.ron) as regression tests at preview resolution
 //! (mesh 1 µm at the contact, every other key as shipped): µ_force, µ_energy, the contact
 //! fraction and the penetration against the values committed in
-//! tests/reference/paper_scenes_preview.json. Surfaces A and B run in CI; the A+B scenes
+//! tests/reference/paper_scenes_preview.json (the transient's, or for the cold scenes that run
+//! `procedure: SteadyState` the steady state's). Surfaces A and B run in CI; the A+B scenes
 //! (1–14 minutes each at this resolution) and the glassy B cells at −50 °C (a minute each,
 //! not steady) are `#[ignore]`d: `cargo test --release --test paper_scenes -- --ignored`.
 //!
@@ -33,10 +34,15 @@ fn check(name: &str) {
         .expect("model builds")
         .run()
         .expect("run succeeds");
-    let s = r.summary.sliding.as_ref().expect("a sliding scene");
+    // The transient's µ, or the steady state's (the cold scenes added for it run it).
+    let (mu_force, mu_energy, steady) = match (&r.summary.sliding, &r.summary.steady_state) {
+        (Some(s), _) => (s.mu_force, s.mu_energy, Some(s.steady)),
+        (None, Some(s)) => (s.mu_force, s.mu_energy, None),
+        (None, None) => panic!("{name}: not a sliding scene"),
+    };
     let got = [
-        ("mu_force", s.mu_force),
-        ("mu_energy", s.mu_energy),
+        ("mu_force", mu_force),
+        ("mu_energy", mu_energy),
         ("contact_fraction", r.summary.contact_fraction),
         ("penetration_um", r.summary.penetration_um),
     ];
@@ -50,8 +56,16 @@ fn check(name: &str) {
             (value - want) / want
         );
     }
-    let steady = expected["steady"].as_bool().expect("reference steadiness");
-    assert_eq!(s.steady, steady, "{name}: steady {} but committed {steady}", s.steady);
+    if let Some(steady) = steady {
+        let want = expected["steady"].as_bool().expect("reference steadiness");
+        assert_eq!(steady, want, "{name}: steady {steady} but committed {want}");
+    } else {
+        assert_eq!(
+            expected["procedure"].as_str(),
+            Some(r.summary.procedure),
+            "{name}: procedure"
+        );
+    }
 }
 
 macro_rules! paper_scenes {
@@ -73,6 +87,10 @@ paper_scenes! {
     a_150c_joint40 => "A_150C_joint40",
     a_150c_storage40 => "A_150C_storage40",
     a_m35c_joint40 => "A_m35C_joint40",
+    b_m45c_joint40 => "B_m45C_joint40",
+    b_m35c_joint40 => "B_m35C_joint40",
+    ab_m45c_joint40 => "AB_m45C_joint40",
+    ab_m35c_joint40 => "AB_m35C_joint40",
     a_m35c_storage10 => "A_m35C_storage10",
     a_m45c_joint40 => "A_m45C_joint40",
     a_m45c_storage10 => "A_m45C_storage10",

@@ -82,7 +82,17 @@ fn partial_contact_matches_the_spectral_solver() {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let (mu_f, mu_e, fraction) = steady(ONE_TERM, &set);
+    // The uniform face against the spectral solver; the graded face (the default, fine over
+    // the patch and 3.3 µm columns beyond it) against the uniform one. Measured: graded
+    // µ_force −0.07 % from uniform with 4 457 against 6 951 DOFs.
+    let mut uniform = set.clone();
+    uniform.push("mesh.coarse_size_um=0.25".into());
+    let (mu_f, mu_e, fraction) = steady(ONE_TERM, &uniform);
+    let (graded_mu, _, _) = steady(ONE_TERM, &set);
+    assert!(
+        ((graded_mu - mu_f) / mu_f).abs() < 2e-3,
+        "graded face µ_force {graded_mu:.6e} against the uniform face's {mu_f:.6e}"
+    );
     let mut spectral_set = set.clone();
     spectral_set.push("estimator=Spectral(points: 8192)".into());
     let mut sc = scene(ONE_TERM, &spectral_set);
@@ -122,13 +132,19 @@ fn near_incompressible_rubber_still_matches_the_closed_form() {
 
 #[test]
 fn mu_does_not_depend_on_the_block_height() {
-    let short = steady("scenes/paper/B_25C_joint40.ron", &["procedure=SteadyState".into()]);
-    let tall = steady(
-        "scenes/paper/B_25C_joint40.ron",
-        &["procedure=SteadyState".into(), "block.height_um=500.0".into()],
-    );
+    // At a resolved mesh (37 elements across the contact; at the scene's 0.25 µm, 9 across,
+    // the meshes' different depth grading alone moves µ_force by 1.3 %). Measured: µ_force
+    // 0.026468 and 0.026433, µ_energy 0.026550 and 0.026552.
+    let set = [
+        "procedure=SteadyState".to_string(),
+        "mesh.contact_size_um=0.0625".into(),
+    ];
+    let short = steady("scenes/paper/B_25C_joint40.ron", &set);
+    let mut tall_set = set.to_vec();
+    tall_set.push("block.height_um=500.0".into());
+    let tall = steady("scenes/paper/B_25C_joint40.ron", &tall_set);
     assert!(
-        ((tall.0 - short.0) / short.0).abs() < 1e-3,
+        ((tall.0 - short.0) / short.0).abs() < 3e-3 && ((tall.1 - short.1) / short.1).abs() < 1e-3,
         "{short:?} against {tall:?}"
     );
 }
@@ -166,4 +182,65 @@ fn what_the_steady_state_cannot_do_is_refused_by_name() {
     let still = Simulation::new(scene(ONE_TERM, &["loading.speed_mm_s=0.0".into()]));
     let msg = still.err().expect("a steady state without speed").to_string();
     assert!(msg.contains("speed_mm_s"), "{msg}");
+}
+
+/// `(µ_force, closure, DOFs)` of a steady run.
+fn steady_run(rel: &str, set: &[String]) -> (f64, f64, usize) {
+    let r = Simulation::new(scene(rel, set))
+        .expect("model builds")
+        .run()
+        .expect("steady state converges");
+    let s = r.summary.steady_state.as_ref().expect("steady-state summary");
+    (s.mu_force, s.closure_error, r.summary.dofs)
+}
+
+#[test]
+fn a_cold_cell_converges_on_the_graded_face_and_meets_the_small_strain_estimate() {
+    // B at −45 °C (one 0.5 µm patch on the 11.11 µm period, glassy E' ≈ 1 GPa, strains of a
+    // few per cent). Measured: µ_force 0.002012, 0.002023, 0.002027 at 0.02, 0.01, 0.005 µm;
+    // spectral 0.00205.
+    let rel = "scenes/paper/B_m45C_joint40.ron";
+    let ladder: Vec<(f64, f64, usize)> = ["0.02", "0.01", "0.005"]
+        .iter()
+        .map(|h| steady_run(rel, &[format!("mesh.contact_size_um={h}")]))
+        .collect();
+    let change = |a: f64, b: f64| ((b - a) / a).abs();
+    let (coarse, mid) = (change(ladder[0].0, ladder[1].0), change(ladder[1].0, ladder[2].0));
+    assert!(
+        mid < 0.6 * coarse && mid < 5e-3,
+        "changes {coarse:.2e} then {mid:.2e}: {ladder:?}"
+    );
+    assert!(ladder.iter().all(|r| r.1.abs() < 1e-2), "closures {ladder:?}");
+    let mut sp = scene(rel, &["estimator=Spectral(points: 16384)".into()]);
+    sp.procedure = None;
+    let dir = std::env::temp_dir().join(format!("hysfric-steady-cold-{}", std::process::id()));
+    let spectral = hysfric::spectral_cmd::run(&sp, 16384, &dir).expect("spectral solve");
+    let _ = std::fs::remove_dir_all(&dir);
+    let dev = (ladder[2].0 - spectral.mu_spectral) / spectral.mu_spectral;
+    assert!(
+        dev.abs() < 0.03,
+        "µ_force {} against spectral {}",
+        ladder[2].0,
+        spectral.mu_spectral
+    );
+}
+
+#[test]
+fn the_graded_face_gives_the_uniform_faces_mu_with_fewer_unknowns() {
+    // A at −50 °C: one 3.8 µm patch on the 100 µm period. Measured: µ_force 0.000848 on both
+    // faces, 3 869 against 7 681 DOFs.
+    let rel = "scenes/paper/A_m50C_joint40.ron";
+    let base = ["procedure=SteadyState".to_string(), "mesh.contact_size_um=0.1".into()];
+    let graded = steady_run(rel, &base);
+    let mut set = base.to_vec();
+    set.push("mesh.coarse_size_um=0.1".into());
+    let uniform = steady_run(rel, &set);
+    assert!(
+        ((graded.0 - uniform.0) / uniform.0).abs() < 3e-3,
+        "{graded:?} against {uniform:?}"
+    );
+    assert!(
+        2 * graded.2 < uniform.2 + uniform.2 / 5,
+        "{graded:?} against {uniform:?}"
+    );
 }

@@ -98,6 +98,12 @@ pub struct Mesh {
     pub max_aspect: f64,
     /// Growth of layer heights in the upper block (default 1.1).
     pub growth: f64,
+    /// `procedure: SteadyState` only: the face element size away from the contact patches,
+    /// µm. The face is fine (`contact_size_um`) over each patch, placed from the spectral
+    /// estimate and re-placed once from the FE contact, and grows by 1.25 per element to this
+    /// size between patches. Default: a sixteenth of the shortest wavelength, at most a 32nd of
+    /// the period; `contact_size_um` itself gives a uniform face.
+    pub coarse_size_um: Option<f64>,
 }
 
 impl Default for Mesh {
@@ -108,6 +114,7 @@ impl Default for Mesh {
             min_columns: 16,
             max_aspect: 4.0,
             growth: 1.1,
+            coarse_size_um: None,
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use std::time::Instant;
 
+use fe_core::face_spacing::FaceSpacing;
 use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
 use fe_core::model::CellModel;
@@ -21,6 +22,7 @@ use crate::output::{
 use crate::scene::Scene;
 use crate::wiring;
 
+mod face;
 mod steady;
 
 /// A scene made ready to run.
@@ -42,11 +44,20 @@ impl Simulation {
         let start = Instant::now();
         let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
         wiring::validate(&scene, surface.as_ref())?;
-        let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period()))?;
         let law = wiring::material(&scene)?;
         wiring::validate_pressure(&scene, law.plane_strain_modulus())?;
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
+        let (face, spectral_mu) = if scene.procedure() == crate::scene::Procedure::SteadyState {
+            let (patches, mu) = face::spectral_patches(&scene, &linear, surface.as_ref())?;
+            (face::graded(&scene, surface.as_ref(), &patches), Some(mu))
+        } else {
+            (FaceSpacing::Uniform, None)
+        };
+        if let Some(mu) = spectral_mu {
+            tracing::debug!(mu, "steady state: the spectral estimate places the face's refinement");
+        }
+        let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period(), face))?;
         let model = CellModel::new(wiring::cell_parts(&scene, mesh, surface, law, loading_modulus)?)?;
         let solver = wiring::solver(&scene);
         let mesh_s = start.elapsed().as_secs_f64();
@@ -59,6 +70,18 @@ impl Simulation {
             linear,
             loading_modulus,
         })
+    }
+
+    /// Rebuilds the mesh and the model with the face columns `face` (the steady state's
+    /// re-placed refinement).
+    fn rebuild(&mut self, face: FaceSpacing) -> Result<(), AppError> {
+        let surface = self.scene.surface.build_in(self.scene.base_dir.as_deref())?;
+        let law = wiring::material(&self.scene)?;
+        let mesh = CellMesh::build(&wiring::mesh_settings(&self.scene, surface.period(), face))?;
+        let parts = wiring::cell_parts(&self.scene, mesh, surface, law, self.loading_modulus)?;
+        self.model = CellModel::new(parts)?;
+        self.solver = wiring::solver(&self.scene);
+        Ok(())
     }
 
     /// The scene being run.

@@ -2,6 +2,7 @@
 
 use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
+use fe_core::face_spacing::FaceSpacing;
 use fe_core::indentation::IndentationSettings;
 use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::CellParts;
@@ -44,6 +45,28 @@ pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), Ap
             shortest / h,
             shortest / MIN_ELEMENTS_PER_WAVELENGTH
         )));
+    }
+    if let Some(c) = scene.mesh.coarse_size_um {
+        if scene.procedure() != Procedure::SteadyState {
+            return Err(AppError::Invalid(
+                "mesh.coarse_size_um grades the face about the contact patches, which only stay in place in \
+                 procedure: SteadyState; remove it for the transient (its face is uniform)"
+                    .into(),
+            ));
+        }
+        if !(c.is_finite() && c >= h) {
+            return Err(AppError::Invalid(format!(
+                "mesh.coarse_size_um = {c} µm must be at least mesh.contact_size_um = {h} µm"
+            )));
+        }
+        if shortest / c < MIN_ELEMENTS_PER_WAVELENGTH {
+            return Err(AppError::Invalid(format!(
+                "mesh.coarse_size_um = {c} µm gives {:.1} elements over the shortest wavelength {shortest:.4} µm; \
+                 use mesh.coarse_size_um ≤ {:.4}",
+                shortest / c,
+                shortest / MIN_ELEMENTS_PER_WAVELENGTH
+            )));
+        }
     }
     let hb = scene.block.height_um;
     if !(hb.is_finite() && hb > 0.0) {
@@ -208,8 +231,8 @@ pub fn sliding_settings(scene: &Scene, surface: &dyn RoughSurface, face_spacing_
     }
 }
 
-/// The mesh settings of a scene for a surface period.
-pub fn mesh_settings(scene: &Scene, period: f64) -> MeshSettings {
+/// The mesh settings of a scene for a surface period, with its face columns.
+pub fn mesh_settings(scene: &Scene, period: f64, face: FaceSpacing) -> MeshSettings {
     let m = &scene.mesh;
     MeshSettings {
         width: period,
@@ -219,7 +242,24 @@ pub fn mesh_settings(scene: &Scene, period: f64) -> MeshSettings {
         min_columns: m.min_columns,
         max_aspect: m.max_aspect,
         growth: m.growth,
+        face,
     }
+}
+
+/// Ratio of neighbouring face columns in the steady state's graded face.
+pub const FACE_GROWTH: f64 = 1.25;
+
+/// The steady state's coarse face size, µm: `mesh.coarse_size_um`, or a sixteenth of the
+/// shortest wavelength, at most a 32nd of the period (never below the contact size). Measured on
+/// A+B at −50 °C (one 0.8 µm patch per 100 µm): coarse 0.1, 0.4 and 0.69 µm at contact size
+/// 0.00625 µm give µ_force within 0.6 % of each other.
+pub fn coarse_face_size(scene: &Scene, surface: &dyn RoughSurface) -> f64 {
+    let h = scene.mesh.contact_size_um;
+    scene.mesh.coarse_size_um.unwrap_or_else(|| {
+        (surface.shortest_wavelength() / 16.0)
+            .min(surface.period() / 32.0)
+            .max(h)
+    })
 }
 
 /// Refuses a mean pressure above the rubber's glassy plane-strain modulus `E*` (MPa): the

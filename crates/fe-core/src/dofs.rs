@@ -2,8 +2,8 @@
 //!
 //! Each nodal component maps to a linear combination of free unknowns (an empty combination
 //! is a fixed zero). Top nodes have `u = 0` and share one vertical unknown (the "load zone
-//! stays horizontal" of the reference study) or are clamped; hanging nodes are the average of
-//! their two masters.
+//! stays horizontal" of the reference study) or are clamped; hanging nodes interpolate
+//! their two masters linearly along the edge.
 
 use crate::error::FeError;
 use crate::mesh::CellMesh;
@@ -65,11 +65,11 @@ impl DofMap {
             #[allow(clippy::needless_range_loop)] // c indexes two different nodes' components
             for c in 0..2 {
                 let mut comb: Combination = Vec::new();
-                for &m in &h.masters {
+                for (&m, share) in h.masters.iter().zip([1.0 - h.weight, h.weight]) {
                     for &(d, w) in &node_dofs[m][c] {
                         match comb.iter_mut().find(|(e, _)| *e == d) {
-                            Some(entry) => entry.1 += 0.5 * w,
-                            None => comb.push((d, 0.5 * w)),
+                            Some(entry) => entry.1 += share * w,
+                            None => comb.push((d, share * w)),
                         }
                     }
                 }
@@ -135,5 +135,33 @@ mod tests {
         let top = m.top[0];
         assert_eq!(d.value(top, 0, &u), 0.0);
         assert_eq!(d.node_dofs[top][1], vec![(d.top_vertical.unwrap(), 1.0)]);
+    }
+
+    #[test]
+    fn hanging_nodes_of_a_graded_mesh_interpolate_a_smooth_field_along_their_edge() {
+        let mut s = MeshSettings::new(100.0, 50.0, 0.05);
+        s.face = crate::face_spacing::FaceSpacing::Graded(crate::face_spacing::FaceGrading {
+            zones: vec![[-1.0, 1.0]],
+            coarse_size: 1.0,
+            growth: 1.25,
+        });
+        let m = CellMesh::build(&s).unwrap();
+        let d = DofMap::new(&m, TopCondition::Clamped).unwrap();
+        // u₁ = sin(2πx/W) (periodic), set on the nodes that own their unknowns.
+        let field = |x: f64| (std::f64::consts::TAU * x / 100.0).sin();
+        let mut u = vec![0.0; d.n_free];
+        for (i, p) in m.nodes.iter().enumerate() {
+            if let Some(k) = d.own(i, 0) {
+                u[k] = field(p[0]);
+            }
+        }
+        let mut unequal = 0;
+        for h in m.hanging.iter() {
+            let [a, b] = h.masters;
+            let linear = (1.0 - h.weight) * field(m.nodes[a][0]) + h.weight * field(m.nodes[b][0]);
+            assert!((d.value(h.node, 0, &u) - linear).abs() < 1e-12);
+            unequal += usize::from((h.weight - 0.5).abs() > 1e-3);
+        }
+        assert!(unequal > 0, "the graded mesh has hanging nodes off their edge's middle");
     }
 }

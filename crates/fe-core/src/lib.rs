@@ -28,6 +28,7 @@ pub mod contact_law;
 pub mod dofs;
 pub mod element;
 pub mod error;
+pub mod face_spacing;
 pub mod friction_estimator;
 pub mod linear_solver;
 pub mod mesh;

@@ -13,8 +13,14 @@
 //! Periodicity is built into the topology: the last column of elements connects to the nodes
 //! of the first column (paired lateral nodes have equal u and v by construction). Elements
 //! keep their own (unwrapped) reference coordinates.
+//!
+//! The face columns are equal, or graded ([`crate::face_spacing`]): fine over the contact
+//! patches, coarse between them. Every layer then merges pairs of the columns below, so the
+//! grading carries into depth; layers are as thick as their finest column, and the hanging
+//! node of an unequal pair sits where it divides the coarse edge.
 
 use crate::error::FeError;
+use crate::face_spacing::{FaceColumns, FaceSpacing};
 
 /// Parameters of the cell mesh (µm).
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +39,8 @@ pub struct MeshSettings {
     pub max_aspect: f64,
     /// Geometric growth of layer heights in the upper zone.
     pub growth: f64,
+    /// Equal face columns, or fine over given zones and coarse between them.
+    pub face: FaceSpacing,
 }
 
 impl MeshSettings {
@@ -46,6 +54,7 @@ impl MeshSettings {
             min_columns: 16,
             max_aspect: 4.0,
             growth: 1.1,
+            face: FaceSpacing::Uniform,
         }
     }
 }
@@ -60,19 +69,22 @@ pub struct QuadElement {
     pub coords: [[f64; 2]; 4],
 }
 
-/// A node in the middle of a coarse element edge: `u = (u_a + u_b)/2`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A node on a coarse element edge: `u = (1 − t) u_a + t u_b` (`t = 1/2` on equal columns).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HangingNode {
     /// The constrained node.
     pub node: usize,
     /// The two edge end nodes.
     pub masters: [usize; 2],
+    /// `t`: where the node divides the edge, the weight of `masters[1]`.
+    pub weight: f64,
 }
 
 /// The periodic cell mesh.
 #[derive(Debug, Clone)]
 pub struct CellMesh {
-    /// Node reference coordinates (µm), `x ∈ [−W/2, W/2)`.
+    /// Node reference coordinates (µm), `x ∈ [x₀, x₀ + W)` with `x₀ = −W/2` on a uniform
+    /// face (a graded one starts at its first fine zone).
     pub nodes: Vec<[f64; 2]>,
     /// Elements.
     pub elements: Vec<QuadElement>,
@@ -86,31 +98,46 @@ pub struct CellMesh {
     pub width: f64,
     /// Block height, µm.
     pub height: f64,
-    /// Actual element size along the contact face, µm.
+    /// Actual element size along the contact face (the finest column), µm.
     pub contact_size: f64,
+    /// The widest face column, µm (the contact size on a uniform face).
+    pub coarse_size: f64,
+    /// Width of each face column, µm: column `j` runs from bottom node `j` to `j + 1`.
+    pub face_widths: Vec<f64>,
     /// Number of element layers.
     pub layers: usize,
 }
 
-/// One layer of elements: its thickness and column count.
-#[derive(Debug, Clone, Copy)]
+/// One layer of elements: its thickness and, per column, the face edge its left side stands
+/// on (increasing; the last column closes on edge 0 one period on).
+#[derive(Debug, Clone)]
 struct Layer {
     thickness: f64,
-    columns: usize,
+    edges: Vec<usize>,
 }
 
 impl CellMesh {
     /// Builds the mesh, or says why the settings cannot give one.
     pub fn build(s: &MeshSettings) -> Result<Self, FeError> {
         validate(s)?;
-        let bottom_columns = bottom_columns(s);
-        let layers = plan_layers(s, bottom_columns);
-        Ok(assemble_mesh(s, &layers))
+        let face = face_columns(s)?;
+        let x = face_edges(&face, s.width);
+        let layers = plan_layers(s, &x);
+        Ok(assemble_mesh(s, &layers, &face, &x))
     }
 
-    /// Lengths of the contact face that each bottom node represents (µm), aligned with `bottom`.
+    /// Lengths of the contact face that each bottom node represents (µm), aligned with `bottom`:
+    /// half of each neighbouring column.
     pub fn bottom_tributary_lengths(&self) -> Vec<f64> {
-        vec![self.contact_size; self.bottom.len()]
+        let n = self.face_widths.len();
+        (0..n)
+            .map(|j| 0.5 * (self.face_widths[(j + n - 1) % n] + self.face_widths[j]))
+            .collect()
+    }
+
+    /// Whether the face columns are all equal.
+    pub fn is_uniform(&self) -> bool {
+        self.coarse_size <= self.contact_size * (1.0 + 1e-9)
     }
 
     /// Largest aspect ratio of any element.
@@ -159,6 +186,21 @@ fn validate(s: &MeshSettings) -> Result<(), FeError> {
     Ok(())
 }
 
+/// The face columns: equal ones ([`bottom_columns`]), or the grading's.
+fn face_columns(s: &MeshSettings) -> Result<FaceColumns, FeError> {
+    let uniform = || {
+        let n = bottom_columns(s);
+        FaceColumns {
+            start: -0.5 * s.width,
+            widths: vec![s.width / n as f64; n],
+        }
+    };
+    match &s.face {
+        FaceSpacing::Uniform => Ok(uniform()),
+        FaceSpacing::Graded(g) => Ok(g.columns(s.width, s.contact_size)?.unwrap_or_else(uniform)),
+    }
+}
+
 /// Column count at the contact face: at least `W/h`, rounded up (≤ 5 % finer) to a multiple of
 /// the largest power of two that still leaves `min_columns` columns after halving.
 fn bottom_columns(s: &MeshSettings) -> usize {
@@ -175,20 +217,80 @@ fn bottom_columns(s: &MeshSettings) -> usize {
     best
 }
 
-fn plan_layers(s: &MeshSettings, bottom_columns: usize) -> Vec<Layer> {
-    let mut layers = Vec::new();
-    let mut columns = bottom_columns;
+/// Reference `x` of the face column edges, unwrapped (`n + 1` of them, the last at
+/// `start + W`).
+fn face_edges(face: &FaceColumns, w: f64) -> Vec<f64> {
+    let n = face.widths.len();
+    let uniform = face.widths.iter().all(|&d| d == face.widths[0]);
+    let mut edges = Vec::with_capacity(n + 1);
+    let mut x = face.start;
+    for j in 0..n {
+        // Equal columns exactly at x₀ + W j/n (no running sum's round-off).
+        edges.push(if uniform {
+            face.start + w * j as f64 / n as f64
+        } else {
+            x
+        });
+        x += face.widths[j];
+    }
+    edges.push(face.start + w);
+    edges
+}
+
+/// Widths of a layer's columns standing on `edges` of the face edges `x`.
+fn column_widths<'a>(x: &'a [f64], edges: &'a [usize]) -> impl Iterator<Item = f64> + 'a {
+    let n_face = x.len() - 1;
+    (0..edges.len()).map(move |j| x[*edges.get(j + 1).unwrap_or(&n_face)] - x[edges[j]])
+}
+
+/// The next coarser row of columns, or `None`. From left to right a column merges with its
+/// right neighbour when neither is wider than twice the row's finest column, or when it is
+/// itself a finest column (so that none is left behind between wide ones); at least
+/// `min_columns` remain. A row of equal columns halves only when their count is even, and
+/// stays equal.
+fn coarsened(x: &[f64], edges: &[usize], min_columns: usize) -> Option<Vec<usize>> {
+    let widths: Vec<f64> = column_widths(x, edges).collect();
+    let n = widths.len();
+    let finest = widths.iter().copied().fold(f64::INFINITY, f64::min);
+    let equal = widths.iter().all(|&d| (d - finest).abs() <= 1e-9 * finest);
+    if equal && !n.is_multiple_of(2) {
+        return None;
+    }
+    let limit = 2.0 * finest * (1.0 + 1e-9);
+    let mut next = Vec::with_capacity(n);
+    let narrow = |k: usize| widths[k] <= limit;
+    let mut j = 0;
+    let mut last_merged = false;
+    while j < n {
+        next.push(edges[j]);
+        let finest_here = widths[j] <= finest * (1.0 + 1e-9);
+        last_merged = j + 1 < n && ((narrow(j) && narrow(j + 1)) || finest_here);
+        j += if last_merged { 2 } else { 1 };
+    }
+    // A narrow last column left alone before the seam joins its single left neighbour.
+    if !last_merged && n >= 2 && narrow(n - 1) && next.len() >= 2 && next[next.len() - 2] == edges[n - 2] {
+        next.pop();
+    }
+    (next.len() < n && next.len() >= min_columns).then_some(next)
+}
+
+fn plan_layers(s: &MeshSettings, x: &[f64]) -> Vec<Layer> {
+    let finest = |edges: &[usize]| column_widths(x, edges).fold(f64::INFINITY, f64::min);
+    let mut layers: Vec<Layer> = Vec::new();
+    let mut edges: Vec<usize> = (0..x.len() - 1).collect();
     let mut in_level = 0;
     let mut y = 0.0;
-    let mut thickness = s.width / columns as f64;
-    let can_halve = |c: usize| c.is_multiple_of(2) && c / 2 >= s.min_columns;
+    let mut dx = finest(&edges);
+    let mut thickness = dx;
     while y < s.height * (1.0 - 1e-12) {
-        if in_level >= s.layers_per_level && can_halve(columns) {
-            columns /= 2;
-            in_level = 0;
+        if in_level >= s.layers_per_level {
+            if let Some(next) = coarsened(x, &edges, s.min_columns) {
+                edges = next;
+                in_level = 0;
+                dx = finest(&edges);
+            }
         }
-        let dx = s.width / columns as f64;
-        thickness = if can_halve(columns) {
+        thickness = if coarsened(x, &edges, s.min_columns).is_some() {
             dx
         } else {
             // Within one cell width of the contact the periodic part of the field lives (it
@@ -202,15 +304,17 @@ fn plan_layers(s: &MeshSettings, bottom_columns: usize) -> Vec<Layer> {
             };
             (thickness * s.growth).clamp(dx, cap)
         };
-        layers.push(Layer { thickness, columns });
+        layers.push(Layer {
+            thickness,
+            edges: edges.clone(),
+        });
         y += thickness;
         in_level += 1;
     }
     // Fit the top exactly at H: shrink the graded upper zone (or, without one, every layer).
     let excess = y - s.height;
-    let dx_of = |l: &Layer| s.width / l.columns as f64;
     let upper: Vec<usize> = (0..layers.len())
-        .filter(|&i| layers[i].thickness > dx_of(&layers[i]) * 1.000001)
+        .filter(|&i| layers[i].thickness > finest(&layers[i].edges) * 1.000001)
         .collect();
     let zone: Vec<usize> = if upper.is_empty() {
         (0..layers.len()).collect()
@@ -223,52 +327,58 @@ fn plan_layers(s: &MeshSettings, bottom_columns: usize) -> Vec<Layer> {
     layers
 }
 
-fn assemble_mesh(s: &MeshSettings, layers: &[Layer]) -> CellMesh {
+fn assemble_mesh(s: &MeshSettings, layers: &[Layer], face: &FaceColumns, x: &[f64]) -> CellMesh {
     let w = s.width;
-    let x0 = -0.5 * w;
+    let n_face = x.len() - 1;
     let mut nodes = Vec::new();
     let mut elements = Vec::new();
     let mut hanging = Vec::new();
-    // Row 0: the contact face.
-    let mut row_columns = layers[0].columns;
-    let mut row: Vec<usize> = (0..row_columns).collect();
-    nodes.extend((0..row_columns).map(|j| [x0 + w * j as f64 / row_columns as f64, 0.0]));
+    // The row of nodes under the current layer: node id per face edge it stands on.
+    let mut row_edges: Vec<usize> = (0..n_face).collect();
+    let mut row: Vec<usize> = (0..n_face).collect();
+    nodes.extend(x[..n_face].iter().map(|&xe| [xe, 0.0]));
     let bottom = row.clone();
     let mut y = 0.0;
     for layer in layers {
-        let cols = layer.columns;
-        // A 2:1 transition: the odd nodes of the current row hang on the coarse elements above.
-        let stride = row_columns / cols;
-        debug_assert!(stride == 1 || stride == 2);
-        if stride == 2 {
-            for j in 0..cols {
-                let m0 = row[2 * j];
-                let m1 = row[(2 * j + 2) % row_columns];
-                hanging.push(HangingNode {
-                    node: row[2 * j + 1],
-                    masters: [m0, m1],
-                });
+        let cols = layer.edges.len();
+        // Position of each of the layer's edges in the row below.
+        let mut below = Vec::with_capacity(cols + 1);
+        let mut k = 0;
+        for &e in &layer.edges {
+            while row_edges[k] != e {
+                k += 1;
             }
+            below.push(k);
         }
+        below.push(row_edges.len());
+        let right_edge = |j: usize| *layer.edges.get(j + 1).unwrap_or(&n_face);
         let y_top = y + layer.thickness;
         let first = nodes.len();
-        nodes.extend((0..cols).map(|j| [x0 + w * j as f64 / cols as f64, y_top]));
-        let next: Vec<usize> = (first..first + cols).collect();
-        let dx = w / cols as f64;
+        nodes.extend(layer.edges.iter().map(|&e| [x[e], y_top]));
         for j in 0..cols {
-            let xl = x0 + dx * j as f64;
-            let xr = xl + dx;
-            let bl = row[stride * j];
-            let br = row[(stride * (j + 1)) % row_columns];
-            let tr = next[(j + 1) % cols];
-            let tl = next[j];
+            let (xl, xr) = (x[layer.edges[j]], x[right_edge(j)]);
+            let bl = row[below[j]];
+            let br = row[below[j + 1] % row.len()];
+            // A 2:1 transition: the row node between the element's bottom corners hangs.
+            match below[j + 1] - below[j] {
+                1 => {}
+                2 => {
+                    let m = below[j] + 1;
+                    hanging.push(HangingNode {
+                        node: row[m],
+                        masters: [bl, br],
+                        weight: (x[row_edges[m]] - xl) / (xr - xl),
+                    });
+                }
+                _ => unreachable!("a layer merges at most two columns of the one below"),
+            }
             elements.push(QuadElement {
-                nodes: [bl, br, tr, tl],
+                nodes: [bl, br, first + (j + 1) % cols, first + j],
                 coords: [[xl, y], [xr, y], [xr, y_top], [xl, y_top]],
             });
         }
-        row = next;
-        row_columns = cols;
+        row = (first..first + cols).collect();
+        row_edges = layer.edges.clone();
         y = y_top;
     }
     CellMesh {
@@ -279,7 +389,9 @@ fn assemble_mesh(s: &MeshSettings, layers: &[Layer]) -> CellMesh {
         top: row,
         width: w,
         height: s.height,
-        contact_size: w / layers[0].columns as f64,
+        contact_size: face.widths.iter().copied().fold(f64::INFINITY, f64::min),
+        coarse_size: face.widths.iter().copied().fold(0.0, f64::max),
+        face_widths: face.widths.clone(),
         layers: layers.len(),
     }
 }
@@ -318,7 +430,10 @@ mod tests {
             let (a, b, n) = (m.nodes[h.masters[0]], m.nodes[h.masters[1]], m.nodes[h.node]);
             let bx = if b[0] < a[0] { b[0] + 100.0 } else { b[0] };
             assert!((0.5 * (a[0] + bx) - n[0]).abs() < 1e-9 && (a[1] - n[1]).abs() < 1e-12);
+            assert_eq!(h.weight, 0.5);
         }
+        assert!(m.is_uniform());
+        assert!(m.bottom_tributary_lengths().iter().all(|&l| (l - 0.25).abs() < 1e-12));
     }
 
     #[test]
@@ -339,5 +454,81 @@ mod tests {
         assert!(CellMesh::build(&MeshSettings::new(100.0, 500.0, -1.0)).is_err());
         assert!(CellMesh::build(&MeshSettings::new(100.0, 0.0, 0.25)).is_err());
         assert!(CellMesh::build(&MeshSettings::new(1.0, 500.0, 0.5)).is_err());
+    }
+
+    fn graded(zones: Vec<[f64; 2]>, h: f64, coarse: f64) -> MeshSettings {
+        let mut s = MeshSettings::new(100.0, 100.0, h);
+        s.face = FaceSpacing::Graded(crate::face_spacing::FaceGrading {
+            zones,
+            coarse_size: coarse,
+            growth: 1.25,
+        });
+        s
+    }
+
+    #[test]
+    fn a_graded_face_is_fine_at_its_zones_and_coarsens_into_depth() {
+        let zones = vec![[-0.6, 0.6], [30.0, 31.0]];
+        let m = CellMesh::build(&graded(zones.clone(), 0.01, 0.7)).unwrap();
+        let uniform = CellMesh::build(&MeshSettings::new(100.0, 100.0, 0.01)).unwrap();
+        assert!((m.contact_size - 0.01).abs() < 1e-12 && m.coarse_size > 0.5);
+        assert!(!m.is_uniform());
+        // Areas add up to W·H, face lengths to W.
+        let area: f64 = m
+            .elements
+            .iter()
+            .map(|e| (e.coords[1][0] - e.coords[0][0]) * (e.coords[3][1] - e.coords[0][1]))
+            .sum();
+        assert!((area - 1e4).abs() < 1e-6, "area {area}");
+        let face: f64 = m.bottom_tributary_lengths().iter().sum();
+        assert!((face - 100.0).abs() < 1e-9);
+        // The zones sit on fine columns.
+        for (j, &n) in m.bottom.iter().enumerate() {
+            let left = (m.nodes[n][0] + 50.0).rem_euclid(100.0) - 50.0;
+            let right = left + m.face_widths[j];
+            if zones.iter().any(|z| right.min(z[1]) - left.max(z[0]) > 1e-9) {
+                assert!(
+                    (m.face_widths[j] - 0.01).abs() < 1e-12,
+                    "column {j} at {left} is {}",
+                    m.face_widths[j]
+                );
+            }
+        }
+        // Columns coarsen into depth like the uniform mesh's: far fewer elements, and the
+        // deepest rows as coarse as the uniform mesh's.
+        assert!(
+            m.elements.len() * 10 < uniform.elements.len(),
+            "{} against {}",
+            m.elements.len(),
+            uniform.elements.len()
+        );
+        assert!(
+            m.layers < uniform.layers + 10,
+            "{} layers against {}",
+            m.layers,
+            uniform.layers
+        );
+        assert!(
+            m.top.len() >= 16 && m.top.len() <= 2 * uniform.top.len(),
+            "{} deep columns",
+            m.top.len()
+        );
+        // A hanging node divides its coarse edge where it sits: a field linear in x is
+        // reproduced.
+        assert!(m.hanging.iter().any(|h| (h.weight - 0.5).abs() > 1e-3));
+        for h in &m.hanging {
+            let (a, b, n) = (m.nodes[h.masters[0]], m.nodes[h.masters[1]], m.nodes[h.node]);
+            let bx = if b[0] < a[0] { b[0] + 100.0 } else { b[0] };
+            let nx = if n[0] < a[0] { n[0] + 100.0 } else { n[0] };
+            assert!(((1.0 - h.weight) * a[0] + h.weight * bx - nx).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn zones_covering_the_cell_give_the_uniform_mesh() {
+        let wide = CellMesh::build(&graded(vec![[-50.0, 45.0]], 0.5, 2.0)).unwrap();
+        let uniform = CellMesh::build(&MeshSettings::new(100.0, 100.0, 0.5)).unwrap();
+        assert!(wide.is_uniform());
+        assert_eq!(wide.nodes, uniform.nodes);
     }
 }

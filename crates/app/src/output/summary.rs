@@ -117,6 +117,16 @@ pub struct SteadySummary {
     pub closure_error: f64,
     /// Face elements across the narrowest contact patch.
     pub elements_per_contact: f64,
+    /// The face columns: `uniform`, `graded at the spectral patches` or `graded at the FE
+    /// patches (re-placed once)`.
+    pub face: &'static str,
+    /// The widest face column, µm (`contact_size_um` on a uniform face).
+    pub coarse_size_um: f64,
+    /// Face columns (contact nodes).
+    pub face_columns: usize,
+    /// Seconds of the first solve when the fine columns were re-placed from the FE contact
+    /// (0 otherwise); included in the run's wall time.
+    pub first_placement_s: f64,
     /// Newton iterations of the steady solve (the starting indentation's are in
     /// `newton_iterations`).
     pub iterations: usize,

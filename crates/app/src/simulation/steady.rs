@@ -4,6 +4,7 @@
 use fe_core::procedures::steady::{SteadyCell, SteadyIteration, SteadySettings};
 use postproc::contact_patch::summarize;
 
+use super::face::{self, FacePlacement};
 use super::Simulation;
 use crate::error::AppError;
 use crate::output::{RunResult, SteadySummary};
@@ -25,12 +26,41 @@ impl Simulation {
                 it.step_length
             );
         };
-        let (state, report) = {
-            let mut cell = SteadyCell::new(&mut self.model, speed)?;
-            cell.solve(self.solver.as_mut(), pressure, &settings, &mut progress)?
+        let mut placement = if self.model.mesh.is_uniform() {
+            FacePlacement::Uniform
+        } else {
+            FacePlacement::Spectral
         };
+        let mut first_solve_s = 0.0;
+        let (state, report, nodes) = loop {
+            let solve_start = std::time::Instant::now();
+            let (state, report) = {
+                let mut cell = SteadyCell::new(&mut self.model, speed)?;
+                cell.solve(self.solver.as_mut(), pressure, &settings, &mut progress)?
+            };
+            let nodes = self.model.contact_nodes(&state);
+            let mesh = &self.model.mesh;
+            if placement != FacePlacement::Spectral || face::covers(mesh, &nodes) {
+                break (state, report, nodes);
+            }
+            // The FE contact reaches past the fine columns: refine where it is, once.
+            let patches = face::fe_patches(mesh, &nodes);
+            tracing::warn!(
+                "steady state: the contact reaches past the fine face columns placed from the spectral estimate; \
+                 re-placing them over the {} FE patches and solving again",
+                patches.len()
+            );
+            first_solve_s = solve_start.elapsed().as_secs_f64();
+            self.rebuild(face::graded(&self.scene, self.model.surface.as_ref(), &patches))?;
+            placement = FacePlacement::FiniteElement;
+        };
+        if placement == FacePlacement::FiniteElement && !face::covers(&self.model.mesh, &nodes) {
+            tracing::warn!(
+                "steady state: the re-placed fine face columns still do not cover the contact; refine with a smaller \
+                 mesh.contact_size_um or make the face uniform (mesh.coarse_size_um = mesh.contact_size_um)"
+            );
+        }
         let m = &self.model;
-        let nodes = m.contact_nodes(&state);
         let contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
         let period = m.surface.period();
         let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, speed, period, self.scene.temperature_c)?;
@@ -52,6 +82,10 @@ impl Simulation {
             } else {
                 0.0
             },
+            face: placement.name(),
+            coarse_size_um: m.mesh.coarse_size,
+            face_columns: m.mesh.bottom.len(),
+            first_placement_s: first_solve_s,
             iterations: report.iterations,
             linear_iterations: report.linear_iterations,
             residual_evaluations: report.residual_evaluations,

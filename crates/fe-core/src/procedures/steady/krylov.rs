@@ -2,6 +2,12 @@
 //! non-local residual applied by a directional difference (Jacobian-free Newton–Krylov, Knoll
 //! & Keyes 2004, JCP 193), preconditioned by the factorised local tangent, solved by restarted
 //! GMRES (`faer_gmres`).
+//!
+//! The contact face is linearised exactly instead: its forces have a kink where a node's gap
+//! changes sign, and a difference across it is not linear in the direction (measured on A+B at
+//! 150 °C, seven patches: GMRES claimed 7e−4 while the true residual of its step was 6.6 times
+//! the right-hand side, and Newton stalled). The residual splits into a smooth part, differenced,
+//! and the contact part, applied by its assembled tangent ([`ContactLinearisation`]).
 
 use std::sync::Mutex;
 
@@ -11,6 +17,7 @@ use faer::{MatMut, MatRef, Par};
 
 use crate::error::FeError;
 use crate::linear_solver::LinearSolver;
+use crate::sparse::CscMatrix;
 
 /// Something whose residual can be evaluated at trial displacements.
 pub trait Residual: Send {
@@ -30,9 +37,35 @@ struct JacobianInner<'a> {
     error: Option<FeError>,
 }
 
-/// `v ↦ (R(u + εv) − R(u))/ε` at a fixed `u`.
+/// The contact face's exact linearisation: its assembled tangent `K_c` at `u` and the face's
+/// horizontal unknowns with their weights in the surface gauge (the surface follows
+/// `s = Σ_j w_j u_j`), so that `J_c v = K_c (v − e₁ s(v))`.
+#[derive(Debug)]
+pub struct ContactLinearisation<'a> {
+    /// `∂R_c/∂u` at fixed surface position.
+    pub tangent: &'a CscMatrix,
+    /// `(unknown, w_j)` of the face's horizontal displacements.
+    pub gauge: Vec<(usize, f64)>,
+}
+
+impl ContactLinearisation<'_> {
+    /// Adds `J_c v` to `out`.
+    fn apply_add(&self, v: &[f64], out: &mut [f64], scratch: &mut Vec<f64>) {
+        scratch.clear();
+        scratch.extend_from_slice(v);
+        let s: f64 = self.gauge.iter().map(|&(d, w)| w * v[d]).sum();
+        self.gauge.iter().for_each(|&(d, _)| scratch[d] -= s);
+        let mut kv = vec![0.0; v.len()];
+        self.tangent.mul_vec(scratch, &mut kv);
+        out.iter_mut().zip(&kv).for_each(|(o, k)| *o += k);
+    }
+}
+
+/// `v ↦ (R_s(u + εv) − R_s(u))/ε + J_c v` at a fixed `u`: the smooth part of the residual
+/// differenced, the contact part (if any) linearised exactly.
 pub struct Jacobian<'a> {
     inner: Mutex<JacobianInner<'a>>,
+    contact: Option<ContactLinearisation<'a>>,
     n: usize,
 }
 
@@ -43,10 +76,12 @@ impl std::fmt::Debug for Jacobian<'_> {
 }
 
 impl<'a> Jacobian<'a> {
-    /// The Jacobian of `system` at `u`, whose residual is `r0`.
-    pub fn new(system: &'a mut dyn Residual, u: &[f64], r0: &[f64]) -> Self {
+    /// The Jacobian of `system` at `u`, whose (smooth) residual is `r0`, plus the contact's
+    /// exact linearisation when `system` leaves the contact out.
+    pub fn new(system: &'a mut dyn Residual, u: &[f64], r0: &[f64], contact: Option<ContactLinearisation<'a>>) -> Self {
         let n = u.len();
         Self {
+            contact,
             inner: Mutex::new(JacobianInner {
                 system,
                 u_scale: 1e-3 + u.iter().fold(0.0f64, |a, &b| a.max(b.abs())),
@@ -88,9 +123,12 @@ impl LinOp<f64> for Jacobian<'_> {
                 (0..self.n).for_each(|i| out[(i, col)] = fill);
                 continue;
             }
-            // ε ‖v‖∞ ≈ 1e−7 of the displacement scale: the difference's truncation and
-            // round-off errors balance near √(machine ε).
-            let eps = 1e-7 * inner.u_scale / v_max;
+            // ε ‖v‖∞ = 1e−5 of the displacement scale. With the contact's kinks out of the
+            // difference the rest is smooth, and round-off is the larger error: a
+            // right-preconditioned direction mixes the glassy and the ~300× softer relaxed
+            // modes, whose small parts a 1e−7 step drowned (default scene, first Newton step:
+            // the GMRES step's true residual 0.98 of the right-hand side at 1e−7, 0.010 at 1e−5).
+            let eps = 1e-5 * inner.u_scale / v_max;
             for i in 0..self.n {
                 inner.trial[i] = inner.u[i] + eps * rhs[(i, col)];
             }
@@ -103,6 +141,12 @@ impl LinOp<f64> for Jacobian<'_> {
             }
             for i in 0..self.n {
                 out[(i, col)] = (inner.r[i] - inner.r0[i]) / eps;
+            }
+            if let Some(c) = &self.contact {
+                let v: Vec<f64> = (0..self.n).map(|i| rhs[(i, col)]).collect();
+                let mut jv = vec![0.0; self.n];
+                c.apply_add(&v, &mut jv, &mut inner.trial);
+                (0..self.n).for_each(|i| out[(i, col)] += jv[i]);
             }
         }
     }

@@ -46,7 +46,7 @@ use crate::procedures::indentation::{
 };
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
-use krylov::{Jacobian, LocalTangent, Residual, RightPreconditioned};
+use krylov::{ContactLinearisation, Jacobian, LocalTangent, Residual, RightPreconditioned};
 use law::SteadyLaw;
 pub use memory::Memory;
 
@@ -320,9 +320,17 @@ fn gauged<'a>(model: &CellModel, step: &StepLoad<'a>, u: &[f64]) -> StepLoad<'a>
 /// carries the friction force through the block (`τ/G∞` with `G∞ = e∞ G0`, 3.3 µm at the face
 /// of the default scene's 500 µm block) would otherwise drag the whole face along a fixed
 /// surface, far outside the contact's linear range, and Newton would crawl (steps cut to 2 %).
+///
+/// The mean is over the face's length (each node weighted by its tributary length), so that a
+/// graded face's fine columns do not outweigh the rest.
 fn face_mean(model: &CellModel, u: &[f64]) -> f64 {
-    let bottom = &model.mesh.bottom;
-    bottom.iter().map(|&n| model.dofs.value(n, 0, u)).sum::<f64>() / bottom.len().max(1) as f64
+    let (bottom, tributary) = (&model.mesh.bottom, &model.tributary);
+    let sum: f64 = bottom
+        .iter()
+        .zip(tributary)
+        .map(|(&n, l)| l * model.dofs.value(n, 0, u))
+        .sum();
+    sum / model.mesh.width
 }
 
 /// The residual at trial displacements, for the Jacobian's differences.
@@ -334,9 +342,42 @@ struct TrialResidual<'a, 'b> {
 }
 
 impl Residual for TrialResidual<'_, '_> {
+    /// The smooth part: `R` less the contact face's forces (linearised exactly instead).
     fn residual(&mut self, u: &[f64], r: &mut [f64]) -> Result<(), FeError> {
-        evaluate(self.model, self.memory, self.state, &self.step, u, r, None).map(|_| ())
+        evaluate(self.model, self.memory, self.state, &self.step, u, r, None)?;
+        let mut rc = vec![0.0; u.len()];
+        contact_part(self.model, self.state, &self.step, u, &mut rc, None);
+        r.iter_mut().zip(&rc).for_each(|(a, b)| *a -= b);
+        Ok(())
     }
+}
+
+/// The contact face's residual at `u` (the surface gauged) and, with `tangent`, its tangent at
+/// a fixed surface position.
+fn contact_part(
+    model: &CellModel,
+    state: &CellState,
+    step: &StepLoad,
+    u: &[f64],
+    rc: &mut [f64],
+    tangent: Option<&mut CscMatrix>,
+) {
+    rc.iter_mut().for_each(|v| *v = 0.0);
+    let at = gauged(model, step, u);
+    let mut eval = Evaluation::default();
+    model.assemble_contact(state, &at, u, rc, tangent, &mut eval);
+}
+
+/// The face's horizontal unknowns and their weights in [`face_mean`].
+fn gauge_weights(model: &CellModel) -> Vec<(usize, f64)> {
+    let w = model.mesh.width;
+    model
+        .mesh
+        .bottom
+        .iter()
+        .zip(&model.tributary)
+        .filter_map(|(&n, l)| model.dofs.own(n, 0).map(|d| (d, l / w)))
+        .collect()
 }
 
 /// The Newton–Krylov iteration.
@@ -474,6 +515,15 @@ impl Newton<'_, '_> {
         let rtol = self.settings.linear_tolerance.max(0.1 * tol / res).min(0.5);
         let b = Mat::<f64>::from_fn(n, 1, |i, _| -r[i]);
         let mut x = Mat::<f64>::zeros(n, 1);
+        // The contact's tangent at u and the smooth part of the residual there.
+        let mut kc = self.model.matrix();
+        let mut r_smooth = vec![0.0; n];
+        contact_part(self.model, self.state, &self.step, u, &mut r_smooth, Some(&mut kc));
+        r_smooth.iter_mut().zip(r).for_each(|(s, ri)| *s = ri - *s);
+        let contact = ContactLinearisation {
+            tangent: &kc,
+            gauge: gauge_weights(self.model),
+        };
         let mut system = TrialResidual {
             model: self.model,
             memory: self.memory,
@@ -481,7 +531,7 @@ impl Newton<'_, '_> {
             step: self.step,
         };
         use faer::matrix_free::LinOp as _;
-        let jac = Jacobian::new(&mut system, u, r);
+        let jac = Jacobian::new(&mut system, u, &r_smooth, Some(contact));
         let pre = LocalTangent::new(solver, n);
         let op = RightPreconditioned {
             jacobian: &jac,
