@@ -7,8 +7,8 @@
 //!   (A = 0.2 µm, p̄ = 0.15 MPa) µ and the contact fraction against the spectral solver.
 //! * Finite strain: µ does not depend on the block height (B at 25 °C on the scenes' 55.55 µm
 //!   block and on the study's 500 µm one), the glassy cell closes its energy balance.
-//! * What it cannot do stops with a message that names it (Coulomb interface, spectral
-//!   estimator, no speed).
+//! * A Coulomb interface (µ_i = 0.3) in full slip against the small-strain estimate.
+//! * What it cannot do stops with a message that names it (spectral estimator, no speed).
 
 use std::path::PathBuf;
 
@@ -165,14 +165,34 @@ fn glassy_and_rubbery_cells_close_their_energy_balance() {
 }
 
 #[test]
+fn a_coulomb_interface_slips_everywhere_and_adds_its_share() {
+    // Full contact (the one-term scene) with µ_i = 0.3 sliding everywhere. Small strain,
+    // incompressible half-plane: the tangential traction −µ_i p along the surface adds
+    // µ_i (1 − (kA)²/4) to µ (the tangent's tilt), and its fluctuation µ_i Δp loads the rubber
+    // like the pressure's (equal tangential and normal compliance at ν = 1/2, no coupling), so
+    // the hysteretic part grows by (1 + µ_i²). Measured: the excess over µ_i (1 − (kA)²/4) is
+    // µ_h (1 + µ_i²) × 1.018 (× 1.0056 at µ_i = 0.1); µ_energy, with the interface's slip
+    // work, closes on µ_force to 0.11 % of µ_h.
+    let mu_i = 0.3;
+    let set = vec![format!(
+        "contact=AugmentedLagrange(factor: 10.0, interface_friction: {mu_i})"
+    )];
+    let (mu_f, mu_e, _) = steady(ONE_TERM, &set);
+    let mu_h = full_contact_mu(1.0, 0.05, 1.0);
+    let ka = 2.0 * std::f64::consts::PI / 100.0 * 0.05;
+    let excess = (mu_f - mu_i * (1.0 - ka * ka / 4.0)) / (mu_h * (1.0 + mu_i * mu_i));
+    assert!(
+        (excess - 1.0).abs() < 0.025,
+        "µ_force {mu_f:.8} gives {excess:.4} of µ_h (1 + µ_i²)"
+    );
+    assert!(
+        (mu_e - mu_f).abs() < 5e-3 * mu_h,
+        "µ_energy {mu_e:.8} against µ_force {mu_f:.8}"
+    );
+}
+
+#[test]
 fn what_the_steady_state_cannot_do_is_refused_by_name() {
-    let interface = Simulation::new(scene(
-        "scenes/paper/A_25C_storage10.ron",
-        &["procedure=SteadyState".into(), "mesh.contact_size_um=1.0".into()],
-    ))
-    .and_then(|s| s.run());
-    let msg = interface.expect_err("a Coulomb interface is refused").to_string();
-    assert!(msg.contains("interface friction") && msg.contains("Transient"), "{msg}");
     let spectral = Scene::load(&root().join(ONE_TERM), &["estimator=Spectral(points: 1024)".into()]);
     let spectral = spectral.and_then(|s| hysfric::dispatch::run_scene(s, &std::env::temp_dir()).map(|_| ()));
     let msg = spectral
@@ -243,4 +263,32 @@ fn the_graded_face_gives_the_uniform_faces_mu_with_fewer_unknowns() {
         2 * graded.2 < uniform.2 + uniform.2 / 5,
         "{graded:?} against {uniform:?}"
     );
+}
+
+#[test]
+fn the_stick_slip_indicator_has_the_closed_forms_slope() {
+    // Full contact, one-term rubber: µ ∝ Im E*(ω0) rises with speed below the loss peak and
+    // falls above it. dµ/d ln v from the summary (the spectral estimate at v/1.25 and 1.25 v)
+    // against the closed form's difference over the same speeds.
+    let omega0 = 2.0 * std::f64::consts::PI * 1e4 / 100.0;
+    for omega_tau in [0.3, 3.0] {
+        let tau = omega_tau / omega0;
+        let set = vec![format!("material.prony=[(fraction: 0.9, tau_s: {tau:e})]")];
+        let r = Simulation::new(scene(ONE_TERM, &set))
+            .expect("model builds")
+            .run()
+            .expect("steady state converges");
+        let s = r.summary.steady_state.as_ref().expect("steady-state summary");
+        let step: f64 = 1.25;
+        let exact = (full_contact_mu(omega_tau * step, 0.05, 1.0) - full_contact_mu(omega_tau / step, 0.05, 1.0))
+            / (2.0 * step.ln());
+        assert!(
+            ((s.dmu_dlnv - exact) / exact).abs() < 0.02,
+            "ω0τ = {omega_tau}: dµ/d ln v {:.4e} against {exact:.4e}",
+            s.dmu_dlnv
+        );
+        // Falling µ comes with the damping ratio; a stiff rubber block's own damping wins.
+        assert_eq!(s.stick_slip_ratio.is_some(), exact < 0.0, "ω0τ = {omega_tau}");
+        assert!(s.stick_slip_ratio.is_none_or(|r| r < 1.0));
+    }
 }

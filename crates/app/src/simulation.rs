@@ -23,6 +23,7 @@ use crate::scene::Scene;
 use crate::wiring;
 
 mod face;
+mod stability;
 mod steady;
 
 /// A scene made ready to run.

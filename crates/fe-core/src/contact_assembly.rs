@@ -18,6 +18,10 @@ use crate::model::{CellModel, Evaluation};
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
 
+/// The tangential gap (µm) that puts a node of a [`StepLoad::full_slip`] step on the slipping
+/// branch of any Coulomb law: far beyond the elastic slip `µ p/ε_t`.
+const FULL_SLIP: f64 = 1e6;
+
 /// Contact state of one face node at the current iterate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactNode {
@@ -78,7 +82,11 @@ impl CellModel {
                 let xi = p.x_surface - placement.shift;
                 let mut stick = coulomb.then_some(xi);
                 if coulomb && resp.pressure > 0.0 {
-                    let xi0 = state.stick_points[i].unwrap_or(xi);
+                    let xi0 = if step.full_slip {
+                        xi - FULL_SLIP
+                    } else {
+                        state.stick_points[i].unwrap_or(xi)
+                    };
                     let (s1, s2) = (p.slope, p.second_derivative);
                     let arc = (1.0 + s1 * s1).sqrt();
                     if let Some(r) = law.tangential((xi - xi0) * arc, resp.pressure) {
@@ -208,6 +216,7 @@ impl CellModel {
             shift: state.shift,
             load: state.load,
             friction: state.friction,
+            full_slip: state.full_slip,
             ..StepLoad::default()
         };
         self.contact_nodes_at(state, &step, &state.u)

@@ -166,6 +166,7 @@ impl CellModel {
             shift: 0.0,
             load: 0.0,
             friction: false,
+            full_slip: false,
             multipliers: vec![0.0; n_face],
             stick_points: vec![None; n_face],
             friction_work: 0.0,

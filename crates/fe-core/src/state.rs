@@ -19,6 +19,8 @@ pub struct CellState {
     pub load: f64,
     /// Whether the Coulomb interface acted in the committed step.
     pub friction: bool,
+    /// Whether it acted in full slip (the steady state, [`StepLoad::full_slip`]).
+    pub full_slip: bool,
     /// Per face node, the augmented-Lagrange multiplier, MPa.
     pub multipliers: Vec<f64>,
     /// Per face node, the committed stick point of the Coulomb interface (x in the surface's
@@ -68,6 +70,10 @@ pub struct StepLoad<'a> {
     /// tangential motion, and stick–slip chatter at the growing contact edge would only stall
     /// Newton there; sliding switches it on). Off in `StepLoad::default()`.
     pub friction: bool,
+    /// Steady sliding in the surface frame: every contact node slips (the rubber flows past
+    /// the surface in +x), so the Coulomb traction is `−µ p` along the surface tangent and
+    /// no stick point is used. Off in `StepLoad::default()`.
+    pub full_slip: bool,
     /// Nodal forces on the contact face (µm·MPa), aligned with the mesh's `bottom` nodes (a
     /// test load).
     pub face_forces: Option<&'a [[f64; 2]]>,

@@ -194,4 +194,32 @@ fn steady_lines(out: &mut String, st: &SteadySummary) {
         "steady    {} Newton iterations, {} GMRES iterations, {} residual evaluations ({:.3} s in GMRES)",
         st.iterations, st.linear_iterations, st.residual_evaluations, st.gmres_s
     );
+    let _ = writeln!(
+        out,
+        "stability dµ/d ln v {:+.3e} (small strain){}",
+        st.dmu_dlnv,
+        st.stick_slip_ratio.map_or(String::new(), |r| format!(
+            "; µ falls with speed: negative damping {r:.3} × the block's own{}",
+            if r > 1.0 {
+                " — likely unstable, check with procedure: Transient"
+            } else {
+                " (stable)"
+            }
+        ))
+    );
+    let _ = writeln!(
+        out,
+        "face      {}, {} columns, coarse {:.4} µm{}",
+        st.face,
+        st.face_columns,
+        st.coarse_size_um,
+        if st.interface_share > 0.0 {
+            format!(
+                "; interface slip {:.1} % of the dissipation",
+                100.0 * st.interface_share
+            )
+        } else {
+            String::new()
+        }
+    );
 }

@@ -115,8 +115,17 @@ pub struct SteadySummary {
     pub excitation_hz: f64,
     /// (µ_energy − µ_force)/µ_force: the discretisation's energy closure.
     pub closure_error: f64,
+    /// The Coulomb interface's slip work as a part of µ_energy's (0 when frictionless).
+    pub interface_share: f64,
     /// Face elements across the narrowest contact patch.
     pub elements_per_contact: f64,
+    /// `dµ/d ln v` of the small-strain spectral estimate at v/1.25 and 1.25 v: the stick–slip
+    /// indicator.
+    pub dmu_dlnv: f64,
+    /// Where µ falls with speed: `R = p̄ |dµ/d ln v| 2πH/(λ G''(v/λ))`, the friction's negative
+    /// damping over the block's own; above 1 the steady state is likely unstable (stick–slip):
+    /// check it with the transient. `null` where µ rises with speed.
+    pub stick_slip_ratio: Option<f64>,
     /// The face columns: `uniform`, `graded at the spectral patches` or `graded at the FE
     /// patches (re-placed once)`.
     pub face: &'static str,

@@ -64,6 +64,7 @@ impl Simulation {
         let contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
         let period = m.surface.period();
         let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, speed, period, self.scene.temperature_c)?;
+        let stability = super::stability::indicator(&self.scene, &self.linear, period)?;
         let narrowest = contact
             .patches
             .iter()
@@ -77,11 +78,15 @@ impl Simulation {
             tan_delta_at_excitation: semi.tan_delta,
             excitation_hz: f,
             closure_error: (report.mu_energy - report.mu_force) / report.mu_force,
+            interface_share: report.interface_dissipation_force
+                / (report.dissipation_force + report.interface_dissipation_force),
             elements_per_contact: if narrowest.is_finite() {
                 narrowest / m.mesh.contact_size
             } else {
                 0.0
             },
+            dmu_dlnv: stability.dmu_dlnv,
+            stick_slip_ratio: stability.ratio,
             face: placement.name(),
             coarse_size_um: m.mesh.coarse_size,
             face_columns: m.mesh.bottom.len(),

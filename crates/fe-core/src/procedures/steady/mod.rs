@@ -107,6 +107,8 @@ pub struct SteadyReport {
     pub contact_force: [f64; 2],
     /// The branches' dissipation per unit slide, µm·MPa.
     pub dissipation_force: f64,
+    /// The Coulomb interface's slip work per unit slide, µm·MPa (0 when frictionless).
+    pub interface_dissipation_force: f64,
     /// Newton iterations.
     pub iterations: usize,
     /// GMRES iterations in all.
@@ -186,13 +188,6 @@ impl<'m> SteadyCell<'m> {
         let inner = std::mem::replace(&mut model.law, Box::new(law::Placeholder));
         model.law = Box::new(SteadyLaw::new(inner, initial_factor));
         model.history_len = 4 * law::slot::LEN;
-        if model.has_interface_friction() {
-            return Err(FeError::Invalid(
-                "the steady-state procedure does not model interface friction yet (the contact has µ_i > 0): \
-                 run procedure: Transient, or set the contact's friction to 0"
-                    .into(),
-            ));
-        }
         let rows = rows::gauss_rows(&model.mesh, |e, gp| model.geometry[e].det[gp])?;
         let lengths: Vec<f64> = branches.times_s.iter().map(|t| speed_um_s * t).collect();
         let memory = Memory::new(rows, &branches.fractions, &lengths);
@@ -233,10 +228,14 @@ impl<'m> SteadyCell<'m> {
         };
         let load = pressure * self.model.mesh.width;
         // The surface position is the indentation's plus the face's mean motion since.
+        // A Coulomb interface slips everywhere in steady sliding.
+        let coulomb = self.model.has_interface_friction();
         let step = StepLoad {
             dt: 0.0,
             shift: state.shift - face_mean(self.model, &state.u),
             load,
+            friction: coulomb,
+            full_slip: coulomb,
             ..StepLoad::default()
         };
         let mut u = state.u.clone();
@@ -273,12 +272,56 @@ impl<'m> SteadyCell<'m> {
         report.contact_force = ev.contact_force;
         report.mu_force = -ev.contact_force[0] / ev.contact_force[1];
         report.dissipation_force = self.memory.dissipation_force(&state);
-        report.mu_energy = report.dissipation_force / ev.contact_force[1];
+        let at = gauged(self.model, &step, &u);
+        report.interface_dissipation_force = interface_dissipation(self.model, &state, &at, &u);
+        report.mu_energy = (report.dissipation_force + report.interface_dissipation_force) / ev.contact_force[1];
         state.u.copy_from_slice(&u);
-        state.shift = gauged(self.model, &step, &u).shift;
+        state.shift = at.shift;
+        state.friction = coulomb;
+        state.full_slip = coulomb;
         report.seconds = start.elapsed().as_secs_f64();
         Ok((state, report))
     }
+}
+
+/// The interface's slip work per unit slide (µm·MPa, a force): `Σ_j (−f_t,j) (t · ∂x/∂ξ₁)_j`
+/// with `f_t` the node's tangential force along the surface tangent `t` and `∂x/∂ξ₁` the
+/// face's current stretch (the rubber passes a fixed `ξ` at `v ∂x/∂ξ₁` in the surface frame).
+fn interface_dissipation(model: &CellModel, state: &CellState, step: &StepLoad, u: &[f64]) -> f64 {
+    if !model.coulomb(step) {
+        return 0.0;
+    }
+    let nodes = model.contact_nodes_at(state, step, u);
+    let n = nodes.len();
+    let w = model.mesh.width;
+    let placement = model.placement(step.shift);
+    (0..n)
+        .filter(|&j| nodes[j].pressure > 0.0)
+        .map(|j| {
+            let (prev, next) = (&nodes[(j + n - 1) % n], &nodes[(j + 1) % n]);
+            // Unwrapped across the seam.
+            let wrap = |k: usize| {
+                if k == 0 && j == n - 1 {
+                    w
+                } else if k == n - 1 && j == 0 {
+                    -w
+                } else {
+                    0.0
+                }
+            };
+            let (wp, wn) = (wrap((j + n - 1) % n), wrap((j + 1) % n));
+            let dxi = next.x_ref + wn - (prev.x_ref + wp);
+            let stretch = [
+                (next.position[0] + wn - prev.position[0] - wp) / dxi,
+                (next.position[1] - prev.position[1]) / dxi,
+            ];
+            let slope = model.surface.slope(nodes[j].x_surface - placement.shift);
+            let arc = (1.0 + slope * slope).sqrt();
+            let t = [1.0 / arc, slope / arc];
+            let f_t = nodes[j].force[0] * t[0] + nodes[j].force[1] * t[1];
+            -f_t * (t[0] * stretch[0] + t[1] * stretch[1])
+        })
+        .sum()
 }
 
 fn norm(v: &[f64]) -> f64 {
