@@ -282,10 +282,10 @@ fn the_stick_slip_indicator_has_the_closed_forms_slope() {
         let step: f64 = 1.25;
         let exact = (full_contact_mu(omega_tau * step, 0.05, 1.0) - full_contact_mu(omega_tau / step, 0.05, 1.0))
             / (2.0 * step.ln());
+        let slope = s.dmu_dlnv.expect("the indicator's estimate");
         assert!(
-            ((s.dmu_dlnv - exact) / exact).abs() < 0.02,
-            "ω0τ = {omega_tau}: dµ/d ln v {:.4e} against {exact:.4e}",
-            s.dmu_dlnv
+            ((slope - exact) / exact).abs() < 0.02,
+            "ω0τ = {omega_tau}: dµ/d ln v {slope:.4e} against {exact:.4e}"
         );
         // Falling µ comes with the damping ratio; a stiff rubber block's own damping wins.
         assert_eq!(s.stick_slip_ratio.is_some(), exact < 0.0, "ω0τ = {omega_tau}");

@@ -49,15 +49,11 @@ impl Simulation {
         wiring::validate_pressure(&scene, law.plane_strain_modulus())?;
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
-        let (face, spectral_mu) = if scene.procedure() == crate::scene::Procedure::SteadyState {
-            let (patches, mu) = face::spectral_patches(&scene, &linear, surface.as_ref())?;
-            (face::graded(&scene, surface.as_ref(), &patches), Some(mu))
+        let face = if scene.procedure() == crate::scene::Procedure::SteadyState {
+            face::initial(&scene, &linear, surface.as_ref())
         } else {
-            (FaceSpacing::Uniform, None)
+            FaceSpacing::Uniform
         };
-        if let Some(mu) = spectral_mu {
-            tracing::debug!(mu, "steady state: the spectral estimate places the face's refinement");
-        }
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period(), face))?;
         let model = CellModel::new(wiring::cell_parts(&scene, mesh, surface, law, loading_modulus)?)?;
         let solver = wiring::solver(&scene);

@@ -84,8 +84,9 @@ impl FaceGrading {
             widths.extend(std::iter::repeat_n(g / coarse[i] as f64, coarse[i]));
             widths.extend(transition.iter().rev().copied());
         }
-        // Put the seam in the middle of the last coarse gap, so that both of its columns are
-        // coarse ones (the meshes' coarsening pairs columns left to right, up to the seam).
+        // Put the seam in the middle of the last coarse gap, so that its columns are coarse ones
+        // (the meshes' coarsening pairs columns left to right, up to the seam; a gap of one
+        // coarse column puts a transition column beside it).
         let last = runs.len() - 1;
         let back = transition.len() + coarse[last] - coarse[last] / 2;
         widths.rotate_right(back);

@@ -15,9 +15,12 @@
 //! keep their own (unwrapped) reference coordinates.
 //!
 //! The face columns are equal, or graded ([`crate::face_spacing`]): fine over the contact
-//! patches, coarse between them. Every layer then merges pairs of the columns below, so the
-//! grading carries into depth; layers are as thick as their finest column, and the hanging
-//! node of an unequal pair sits where it divides the coarse edge.
+//! patches, coarse between them. Every level (`layers_per_level` layers) then merges, left to
+//! right, pairs of columns no wider than twice its finest one (a finest column always merges
+//! with its right neighbour), so the fine zone coarsens into depth while the coarse columns
+//! wait for it; layers are as thick as their finest column (the coarse columns at the face are
+//! flat, aspect up to coarse/contact size), and the hanging node of an unequal pair sits where
+//! it divides the coarse edge.
 
 use crate::error::FeError;
 use crate::face_spacing::{FaceColumns, FaceSpacing};
@@ -84,7 +87,7 @@ pub struct HangingNode {
 #[derive(Debug, Clone)]
 pub struct CellMesh {
     /// Node reference coordinates (µm), `x ∈ [x₀, x₀ + W)` with `x₀ = −W/2` on a uniform
-    /// face (a graded one starts at its first fine zone).
+    /// face (a graded one starts in the middle of a coarse gap, anywhere).
     pub nodes: Vec<[f64; 2]>,
     /// Elements.
     pub elements: Vec<QuadElement>,

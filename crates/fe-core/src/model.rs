@@ -254,6 +254,7 @@ impl CellModel {
         state.shift = step.shift;
         state.load = step.load;
         state.friction = step.friction;
+        state.full_slip = step.full_slip;
     }
 
     /// Displacement of every node, µm.

@@ -196,8 +196,8 @@ fn steady_lines(out: &mut String, st: &SteadySummary) {
     );
     let _ = writeln!(
         out,
-        "stability dµ/d ln v {:+.3e} (small strain){}",
-        st.dmu_dlnv,
+        "stability dµ/d ln v {} (small strain){}",
+        st.dmu_dlnv.map_or("not available".into(), |d| format!("{d:+.3e}")),
         st.stick_slip_ratio.map_or(String::new(), |r| format!(
             "; µ falls with speed: negative damping {r:.3} × the block's own{}",
             if r > 1.0 {

@@ -120,8 +120,8 @@ pub struct SteadySummary {
     /// Face elements across the narrowest contact patch.
     pub elements_per_contact: f64,
     /// `dµ/d ln v` of the small-strain spectral estimate at v/1.25 and 1.25 v: the stick–slip
-    /// indicator.
-    pub dmu_dlnv: f64,
+    /// indicator (`null` if that estimate failed).
+    pub dmu_dlnv: Option<f64>,
     /// Where µ falls with speed: `R = p̄ |dµ/d ln v| 2πH/(λ G''(v/λ))`, the friction's negative
     /// damping over the block's own; above 1 the steady state is likely unstable (stick–slip):
     /// check it with the transient. `null` where µ rises with speed.

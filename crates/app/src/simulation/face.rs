@@ -64,13 +64,29 @@ pub fn graded(scene: &Scene, surface: &dyn RoughSurface, patches: &[[f64; 2]]) -
     })
 }
 
-/// The spectral estimate at the scene's speed and temperature, on a grid of at least two
-/// points per fine face column: its contact patches (µm) and its µ.
+/// The steady state's first face: graded over the spectral estimate's patches, or uniform when
+/// the scene asks for it (coarse size = contact size) or the estimate fails (warned: the FE
+/// contact then still re-places nothing, and the run is as accurate as a uniform face).
+pub fn initial(scene: &Scene, linear: &LinearViscoelastic, surface: &dyn RoughSurface) -> FaceSpacing {
+    if wiring::coarse_face_size(scene, surface) <= scene.mesh.contact_size_um * (1.0 + 1e-9) {
+        return FaceSpacing::Uniform;
+    }
+    match spectral_patches(scene, linear, surface) {
+        Ok(patches) => graded(scene, surface, &patches),
+        Err(e) => {
+            tracing::warn!("steady state: the spectral estimate that places the face's refinement failed ({e}); the face is uniform");
+            FaceSpacing::Uniform
+        }
+    }
+}
+
+/// The spectral estimate's contact patches (µm) at the scene's speed and temperature, on a grid
+/// of two points per fine face column (at least 4 096, at most 32 768 points).
 pub fn spectral_patches(
     scene: &Scene,
     linear: &LinearViscoelastic,
     surface: &dyn RoughSurface,
-) -> Result<(Vec<[f64; 2]>, f64), AppError> {
+) -> Result<Vec<[f64; 2]>, AppError> {
     let period = surface.period();
     let points = (2.0 * period / scene.mesh.contact_size_um)
         .ceil()
@@ -88,7 +104,7 @@ pub fn spectral_patches(
         lift: surface.max_height(),
     };
     let contact = summarize(&sol.contact_nodes(surface), period, surface, placement);
-    Ok((contact.patches.iter().map(|p| [p.left, p.right]).collect(), sol.mu))
+    Ok(contact.patches.iter().map(|p| [p.left, p.right]).collect())
 }
 
 /// The finite-element patches in reference `ξ`, µm: each run of face nodes in contact, from

@@ -52,7 +52,12 @@ impl Simulation {
             );
             first_solve_s = solve_start.elapsed().as_secs_f64();
             self.rebuild(face::graded(&self.scene, self.model.surface.as_ref(), &patches))?;
-            placement = FacePlacement::FiniteElement;
+            // Full contact (or patches that cover the period) leaves a uniform face.
+            placement = if self.model.mesh.is_uniform() {
+                FacePlacement::Uniform
+            } else {
+                FacePlacement::FiniteElement
+            };
         };
         if placement == FacePlacement::FiniteElement && !face::covers(&self.model.mesh, &nodes) {
             tracing::warn!(
@@ -64,7 +69,10 @@ impl Simulation {
         let contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
         let period = m.surface.period();
         let (f, semi) = wiring::semi_analytical(&self.scene, &self.linear, speed, period, self.scene.temperature_c)?;
-        let stability = super::stability::indicator(&self.scene, &self.linear, period)?;
+        // The indicator is advice: its failure is warned about, not the run's.
+        let stability = super::stability::indicator(&self.scene, &self.linear, period)
+            .map_err(|e| tracing::warn!("steady state: the stability indicator's spectral estimate failed ({e})"))
+            .ok();
         let narrowest = contact
             .patches
             .iter()
@@ -78,15 +86,21 @@ impl Simulation {
             tan_delta_at_excitation: semi.tan_delta,
             excitation_hz: f,
             closure_error: (report.mu_energy - report.mu_force) / report.mu_force,
-            interface_share: report.interface_dissipation_force
-                / (report.dissipation_force + report.interface_dissipation_force),
+            interface_share: {
+                let total = report.dissipation_force + report.interface_dissipation_force;
+                if total > 0.0 {
+                    report.interface_dissipation_force / total
+                } else {
+                    0.0
+                }
+            },
             elements_per_contact: if narrowest.is_finite() {
                 narrowest / m.mesh.contact_size
             } else {
                 0.0
             },
-            dmu_dlnv: stability.dmu_dlnv,
-            stick_slip_ratio: stability.ratio,
+            dmu_dlnv: stability.map(|s| s.dmu_dlnv),
+            stick_slip_ratio: stability.and_then(|s| s.ratio),
             face: placement.name(),
             coarse_size_um: m.mesh.coarse_size,
             face_columns: m.mesh.bottom.len(),

@@ -18,15 +18,18 @@
 //!
 //! **Solver.** `M` couples each row non-locally, so the exact tangent is dense within a row
 //! and non-symmetric. Newton–Krylov: each Newton step solves `J δu = −R` by restarted GMRES
-//! ([`krylov`]), `J` applied by a directional difference of the residual, preconditioned by
-//! the factorised local tangent (`g A_iso + …` with `g` the points' own kernel weights; faer
-//! LDLᵀ for the frictionless interface), with a backtracking line search on `‖R‖`. The start
+//! ([`krylov`]), `J` applied by a directional difference of the residual without the contact
+//! face plus the face's exact linearisation, preconditioned by the factorised local tangent
+//! (`g A_iso + …` with `g` the points' own kernel weights; faer LDLᵀ for the frictionless
+//! interface, LU with a Coulomb one), with a backtracking line search on `‖R‖`. The start
 //! is the indentation of the elastic rubber whose modulus is the storage modulus at the
 //! excitation `v/W`.
 //!
 //! **Friction.** `µ_force = −F_x/F_y` from the contact forces (the top's reaction); `µ_energy`
 //! from the dissipation's work form per unit slide, `Σ_rows t ∮ Σ_i Q_i : dE`, over `F_y`
-//! ([`Memory::dissipation_force`]); the branches' stored energy is periodic and drops out.
+//! ([`Memory::dissipation_force`]), plus a Coulomb interface's slip work
+//! (`interface_dissipation`: every contact node slips in steady sliding,
+//! [`StepLoad::full_slip`]); the branches' stored energy is periodic and drops out.
 
 pub mod kernel;
 mod krylov;
