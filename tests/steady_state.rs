@@ -292,3 +292,28 @@ fn the_stick_slip_indicator_has_the_closed_forms_slope() {
         assert!(s.stick_slip_ratio.is_none_or(|r| r < 1.0));
     }
 }
+
+#[test]
+fn continuation_gives_the_cold_starts_mu_in_fewer_iterations() {
+    // µ(v) of A at 25 °C at 8, 10, 12.5 mm/s on one mesh (0.5 µm, the face graded over every
+    // point's patches): each point from the previous one's steady state against each from its
+    // own indentation. Measured: 4 and 3 Newton iterations against 9 and 9. (On the glassy
+    // cells, which converge in 3–4 iterations from the indentation, continuation gains
+    // nothing: B −45 → −42 °C in 1 °C steps, 3–6 against 4.)
+    use hysfric::steady_curve::{steady_curve, Axis, CurvePoint};
+    let sc = scene("scenes/paper/A_25C_joint40.ron", &["mesh.contact_size_um=0.5".into()]);
+    let speeds = [8.0, 10.0, 12.5];
+    let warm = steady_curve(&sc, Axis::Speed, &speeds, true).expect("continuation");
+    let cold = steady_curve(&sc, Axis::Speed, &speeds, false).expect("cold starts");
+    for (w, c) in warm.iter().zip(&cold) {
+        assert!(
+            ((w.mu_force - c.mu_force) / c.mu_force).abs() < 1e-5,
+            "{w:?} against {c:?}"
+        );
+    }
+    assert!(warm.iter().skip(1).all(|p| p.continued) && cold.iter().all(|p| !p.continued));
+    let newton = |c: &[CurvePoint]| c.iter().skip(1).map(|p| p.iterations).sum::<usize>();
+    assert!(newton(&warm) * 3 < newton(&cold) * 2, "{warm:?} against {cold:?}");
+    // At 25 °C tan δ falls with frequency here (0.138 at 10 Hz, 0.126 at 100 Hz): so does µ.
+    assert!(warm[0].mu_force > warm[1].mu_force && warm[1].mu_force > warm[2].mu_force);
+}

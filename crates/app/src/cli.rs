@@ -57,6 +57,40 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Time a scene: run it several times and print the median time and its split.
     Bench(BenchArgs),
+    /// µ(v) or µ(T) of a scene with the steady-state procedure, by continuation.
+    ///
+    /// One mesh serves every point (the face graded over all their contact patches) and each
+    /// solve starts from the previous point's converged state. Writes DIR/steady_curve.csv
+    /// (speed_mm_s or temperature_C, mu_force, mu_energy, contact_fraction, iterations,
+    /// linear_iterations, continued, wall_s).
+    SteadyCurve(SteadyCurveArgs),
+}
+
+/// `hysfric steady-curve`.
+#[derive(Args)]
+pub struct SteadyCurveArgs {
+    /// Scene file (RON).
+    pub scene: PathBuf,
+    /// Speeds, mm/s, comma separated, in the order to solve them (neighbours close together).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        conflicts_with = "temperatures",
+        required_unless_present = "temperatures"
+    )]
+    pub speeds: Vec<f64>,
+    /// Temperatures, °C, comma separated, in the order to solve them.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub temperatures: Vec<f64>,
+    /// Start every point from its own indentation (no continuation; for comparison).
+    #[arg(long)]
+    pub cold: bool,
+    /// Override a scene key (as for `run`).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub overrides: Vec<String>,
+    /// Output directory [default: out/<scene>_steady_curve].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// `hysfric run`.

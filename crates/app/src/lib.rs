@@ -19,6 +19,7 @@ pub mod overrides;
 pub mod scene;
 pub mod simulation;
 pub mod spectral_cmd;
+pub mod steady_curve;
 pub mod svg;
 pub mod sweep;
 pub mod tangent_cmd;

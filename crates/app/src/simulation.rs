@@ -22,7 +22,7 @@ use crate::output::{
 use crate::scene::Scene;
 use crate::wiring;
 
-mod face;
+pub(crate) mod face;
 mod stability;
 mod steady;
 
@@ -42,6 +42,15 @@ pub struct Simulation {
 impl Simulation {
     /// Validates the scene, builds the mesh and the model.
     pub fn new(scene: Scene) -> Result<Self, AppError> {
+        Self::build(scene, None)
+    }
+
+    /// As [`Simulation::new`] with the face columns `face` (a continuation's shared face).
+    pub fn with_face(scene: Scene, face: FaceSpacing) -> Result<Self, AppError> {
+        Self::build(scene, Some(face))
+    }
+
+    fn build(scene: Scene, given: Option<FaceSpacing>) -> Result<Self, AppError> {
         let start = Instant::now();
         let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
         wiring::validate(&scene, surface.as_ref())?;
@@ -49,10 +58,12 @@ impl Simulation {
         wiring::validate_pressure(&scene, law.plane_strain_modulus())?;
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
-        let face = if scene.procedure() == crate::scene::Procedure::SteadyState {
-            face::initial(&scene, &linear, surface.as_ref())
-        } else {
-            FaceSpacing::Uniform
+        let face = match given {
+            Some(f) => f,
+            None if scene.procedure() == crate::scene::Procedure::SteadyState => {
+                face::initial(&scene, &linear, surface.as_ref())
+            }
+            None => FaceSpacing::Uniform,
         };
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period(), face))?;
         let model = CellModel::new(wiring::cell_parts(&scene, mesh, surface, law, loading_modulus)?)?;

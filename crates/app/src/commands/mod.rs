@@ -7,6 +7,7 @@ mod curves;
 mod fit;
 mod run;
 mod spectral;
+mod steady_curve;
 mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -33,6 +34,7 @@ pub fn dispatch(command: Command) -> Result<(), AppError> {
         Command::Spectral(a) => spectral(a),
         Command::Sweep(a) => sweep(a),
         Command::Bench(a) => bench(a),
+        Command::SteadyCurve(a) => steady_curve::steady_curve(a),
     }
 }
 

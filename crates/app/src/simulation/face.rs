@@ -29,6 +29,8 @@ pub enum FacePlacement {
     Spectral,
     /// Re-placed over the finite-element patches.
     FiniteElement,
+    /// Given by the caller (a continuation's face, graded over every point's patches).
+    Given,
 }
 
 impl FacePlacement {
@@ -38,6 +40,7 @@ impl FacePlacement {
             Self::Uniform => "uniform",
             Self::Spectral => "graded at the spectral patches",
             Self::FiniteElement => "graded at the FE patches (re-placed once)",
+            Self::Given => "graded at every continuation point's spectral patches",
         }
     }
 }

@@ -2,6 +2,7 @@
 //! ([`fe_core::procedures::steady`]) and what it reports.
 
 use fe_core::procedures::steady::{SteadyCell, SteadyIteration, SteadySettings};
+use fe_core::CellState;
 use postproc::contact_patch::summarize;
 
 use super::face::{self, FacePlacement};
@@ -12,7 +13,14 @@ use crate::wiring;
 
 impl Simulation {
     /// Solves the scene's steady sliding state and reports it.
-    pub(super) fn run_steady(mut self) -> Result<RunResult, AppError> {
+    pub(super) fn run_steady(self) -> Result<RunResult, AppError> {
+        self.run_steady_from(None).map(|(r, _)| r)
+    }
+
+    /// The steady state from `from` (continuation: a converged state of this mesh, whose face
+    /// stays as it is) or from the indentation (the face re-placed once if the contact reaches
+    /// past it); the result and the converged state.
+    pub fn run_steady_from(mut self, from: Option<&CellState>) -> Result<(RunResult, CellState), AppError> {
         let speed = 1e3 * self.scene.loading.speed_mm_s; // µm/s
         let settings = steady_settings(&self.scene);
         let pressure = self.scene.loading.pressure_mpa;
@@ -28,6 +36,8 @@ impl Simulation {
         };
         let mut placement = if self.model.mesh.is_uniform() {
             FacePlacement::Uniform
+        } else if from.is_some() {
+            FacePlacement::Given
         } else {
             FacePlacement::Spectral
         };
@@ -36,7 +46,7 @@ impl Simulation {
             let solve_start = std::time::Instant::now();
             let (state, report) = {
                 let mut cell = SteadyCell::new(&mut self.model, speed)?;
-                cell.solve(self.solver.as_mut(), pressure, &settings, &mut progress)?
+                cell.solve_from(self.solver.as_mut(), pressure, &settings, from, &mut progress)?
             };
             let nodes = self.model.contact_nodes(&state);
             let mesh = &self.model.mesh;
@@ -59,7 +69,9 @@ impl Simulation {
                 FacePlacement::FiniteElement
             };
         };
-        if placement == FacePlacement::FiniteElement && !face::covers(&self.model.mesh, &nodes) {
+        if matches!(placement, FacePlacement::FiniteElement | FacePlacement::Given)
+            && !face::covers(&self.model.mesh, &nodes)
+        {
             tracing::warn!(
                 "steady state: the re-placed fine face columns still do not cover the contact; refine with a smaller \
                  mesh.contact_size_um or make the face uniform (mesh.coarse_size_um = mesh.contact_size_um)"
@@ -120,11 +132,14 @@ impl Simulation {
         let mut summary = self.summary(&contact, &ind, None);
         summary.procedure = "SteadyState";
         summary.steady_state = Some(steady);
-        Ok(RunResult {
-            summary,
-            contact_nodes: nodes,
-            history: Default::default(),
-        })
+        Ok((
+            RunResult {
+                summary,
+                contact_nodes: nodes,
+                history: Default::default(),
+            },
+            state,
+        ))
     }
 }
 

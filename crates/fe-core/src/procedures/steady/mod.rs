@@ -220,8 +220,32 @@ impl<'m> SteadyCell<'m> {
         settings: &SteadySettings,
         progress: &mut dyn FnMut(&SteadyIteration),
     ) -> Result<(CellState, SteadyReport), FeError> {
+        self.solve_from(solver, pressure, settings, None, progress)
+    }
+
+    /// As [`SteadyCell::solve`], but from `start` when given (continuation: the converged
+    /// steady state of the same mesh at a neighbouring speed or temperature; its history is the
+    /// previous law's, which the first evaluation overwrites) instead of the indentation.
+    pub fn solve_from(
+        &mut self,
+        solver: &mut dyn LinearSolver,
+        pressure: f64,
+        settings: &SteadySettings,
+        from: Option<&CellState>,
+        progress: &mut dyn FnMut(&SteadyIteration),
+    ) -> Result<(CellState, SteadyReport), FeError> {
         let start = Instant::now();
-        let (mut state, indentation) = indent(self.model, solver, pressure, &settings.indentation)?;
+        let (mut state, indentation) = match from {
+            Some(s) if s.u.len() == self.model.size() && s.multipliers.len() == self.model.mesh.bottom.len() => {
+                (s.clone(), IndentationReport::default())
+            }
+            Some(_) => {
+                return Err(FeError::Invalid(
+                    "a continuation start must come from the same mesh (its unknowns differ)".into(),
+                ))
+            }
+            None => indent(self.model, solver, pressure, &settings.indentation)?,
+        };
         let mut report = SteadyReport {
             indentation_seconds: start.elapsed().as_secs_f64(),
             indentation,
