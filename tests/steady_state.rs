@@ -317,3 +317,32 @@ fn continuation_gives_the_cold_starts_mu_in_fewer_iterations() {
     // At 25 °C tan δ falls with frequency here (0.138 at 10 Hz, 0.126 at 100 Hz): so does µ.
     assert!(warm[0].mu_force > warm[1].mu_force && warm[1].mu_force > warm[2].mu_force);
 }
+
+#[test]
+fn moving_the_surface_along_the_period_leaves_mu_unchanged() {
+    // Periodicity and the face's placement: A at −50 °C (one 3.7 µm patch) with its asperity
+    // at x = 0, across the cell's seam (φ = π: the patch wraps) and at an arbitrary phase.
+    // Measured: µ_force 0.00084841 at φ = 0 and π (to 1e−8), 0.00084822 at φ = 1.
+    let mu = |phase: f64| {
+        steady(
+            "scenes/paper/A_m50C_joint40.ron",
+            &[
+                "procedure=SteadyState".into(),
+                "mesh.contact_size_um=0.1".into(),
+                format!("surface=Superposed([(wavelength_um: 100.0, amplitude_um: 4.0, phase_rad: {phase})])"),
+            ],
+        )
+    };
+    let base = mu(0.0);
+    for phase in [std::f64::consts::PI, 1.0] {
+        let moved = mu(phase);
+        assert!(
+            ((moved.0 - base.0) / base.0).abs() < 1e-3,
+            "φ = {phase}: {moved:?} against {base:?}"
+        );
+        assert!(
+            ((moved.2 - base.2) / base.2).abs() < 1e-4,
+            "φ = {phase}: {moved:?} against {base:?}"
+        );
+    }
+}
