@@ -5,6 +5,7 @@
 #   scripts/steady-cold.sh [BIN] [OUT]       (defaults: target/release/hysfric, out/steady-cold)
 #   python3 scripts/steady-table.py OUT --ladder   (the Markdown table of docs/steady-state.md)
 set -u
+. "$(dirname "$0")/steady-run.sh"
 bin=${1:-target/release/hysfric}
 out=${2:-out/steady-cold}
 mkdir -p "$out"
@@ -18,11 +19,7 @@ for T in m50C m45C m35C; do
     "$bin" run "scenes/paper/$n.ron" --set "estimator=Spectral(points: 32768)" --set procedure=None \
       --out "$out/$n-spectral" > "$out/$n-spectral.log" 2>&1
     for h in $hs; do
-      start=$(date +%s.%N)
-      "$bin" run "scenes/paper/$n.ron" --set procedure=SteadyState --set "mesh.contact_size_um=$h" \
-        --out "$out/$n-$h" > "$out/$n-$h.log" 2>&1
-      rc=$?
-      echo "$n $h $rc $(echo "$(date +%s.%N) - $start" | bc)" >> "$out/rows.txt"
+      steady_run "$bin" "$out" "$n" "$h"
     done
   done
 done

@@ -5,6 +5,7 @@
 #   scripts/steady-table2.sh [BIN] [OUT]     (defaults: target/release/hysfric, out/steady-table2)
 #   python3 scripts/steady-table.py OUT      (the Markdown table of docs/steady-state.md)
 set -u
+. "$(dirname "$0")/steady-run.sh"
 bin=${1:-target/release/hysfric}
 out=${2:-out/steady-table2}
 mkdir -p "$out"
@@ -16,12 +17,7 @@ for T in m45C m35C 25C; do
       A-*) hs="0.1 0.05" ;; B-*) hs="0.02 0.01" ;; AB-*) hs="0.05 0.025" ;;
     esac
     for h in $hs; do
-      n=${S}_${T}_storage10
-      start=$(date +%s.%N)
-      "$bin" run "scenes/paper/$n.ron" --set procedure=SteadyState --set "mesh.contact_size_um=$h" \
-        --out "$out/$n-$h" > "$out/$n-$h.log" 2>&1
-      rc=$?
-      echo "$n $h $rc $(echo "$(date +%s.%N) - $start" | bc)" >> "$out/rows.txt"
+      steady_run "$bin" "$out" "${S}_${T}_storage10" "$h"
     done
   done
 done

@@ -4,6 +4,7 @@
 #   scripts/steady-table3.sh [BIN] [OUT]     (defaults: target/release/hysfric, out/steady-table3)
 #   python3 scripts/steady-table.py OUT      (the Markdown table of docs/steady-state.md)
 set -u
+. "$(dirname "$0")/steady-run.sh"
 bin=${1:-target/release/hysfric}
 out=${2:-out/steady-table3}
 mkdir -p "$out"
@@ -16,12 +17,7 @@ for mat in joint40 storage40; do
         A-*) hs="0.25 0.125" ;; B-*) hs="0.125 0.0625" ;; AB-*) hs="0.1 0.05" ;;
       esac
       for h in $hs; do
-        n=${S}_${T}_${mat}
-        start=$(date +%s.%N)
-        "$bin" run "scenes/paper/$n.ron" --set procedure=SteadyState --set "mesh.contact_size_um=$h" \
-          --out "$out/$n-$h" > "$out/$n-$h.log" 2>&1
-        rc=$?
-        echo "$n $h $rc $(echo "$(date +%s.%N) - $start" | bc)" >> "$out/rows.txt"
+        steady_run "$bin" "$out" "${S}_${T}_${mat}" "$h"
       done
     done
   done
