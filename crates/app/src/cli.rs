@@ -31,6 +31,8 @@ pub enum Command {
     /// Run a scene (or, without one, the built-in default scene) and write its results.
     ///
     /// Writes DIR/summary.json and DIR/contact_pressure.csv and prints a short summary.
+    /// Ctrl-C or SIGTERM while sliding writes DIR/checkpoint.bin at the end of the step and
+    /// stops (exit code 130); `hysfric run SCENE --resume DIR` continues it to the same result.
     Run(RunArgs),
     /// Validate a scene and print the model it would build (DOFs, elements, surface, material).
     Check(CheckArgs),
@@ -50,10 +52,20 @@ pub enum Command {
     /// Writes DIR/mu_curves.csv (temperature_C,speed_mm_s,mu,contact_fraction,penetration_um,wall_s)
     /// and DIR/mu_curves.svg.
     Spectral(SpectralArgs),
-    /// Run many scenes in parallel, resumably, and tabulate µ_force, µ_energy, µ0 and h.
+    /// Run many scenes as one study, here (in parallel) or as a SLURM job array.
     ///
-    /// Each scene writes OUT/<scene>/; scenes whose summary.json exists are skipped. Writes
-    /// OUT/table.md and OUT/table.csv.
+    /// Every scene is resolved once, with each --set applied and material files inlined, into
+    /// OUT/scenes/NNNN.ron; OUT/manifest.json maps each to OUT/<scene>/ and its scene hash.
+    /// A scene whose OUT/<scene>/summary.json is a complete run of the same hash is skipped;
+    /// one that failed is rerun only with --retry-failed. Writes OUT/table.md and
+    /// OUT/table.csv; exits 2 when any scene failed.
+    ///
+    /// With --slurm DIR nothing runs here: DIR/sweep.sbatch (a job array, one task per scene)
+    /// is written beside the manifest, and submitted with --submit. `--collect DIR` builds
+    /// the same table from whatever has finished and lists the failed and missing tasks;
+    /// `--resubmit` submits only those.
+    ///
+    /// Example: hysfric sweep scenes/paper --set mesh.contact_size_um=1.0 --slurm /shared/study --array-limit 8 --submit
     Sweep(SweepArgs),
     /// Time a scene: run it several times and print the median time and its split.
     Bench(BenchArgs),
@@ -99,12 +111,22 @@ pub struct RunArgs {
     /// Scene file (RON). Omit it to run the built-in default scene.
     pub scene: Option<PathBuf>,
     /// Output directory [default: out/<scene name>].
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume")]
     pub out: Option<PathBuf>,
+    /// Continue the interrupted run in DIR from its checkpoint.bin (written every
+    /// output.checkpoint_every sliding steps and on Ctrl-C or SIGTERM), into DIR. Give the
+    /// same scene and --set as the first run: a checkpoint of another scene is refused.
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
     /// Override a scene key with a RON value, e.g. --set loading.pressure_mpa=0.3
     /// or --set 'surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)'. Repeatable.
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub overrides: Vec<String>,
+    /// Do nothing when the output directory already holds a complete run of this very scene
+    /// (the same resolved-scene hash in its summary.json); a failed run or another scene's
+    /// is run again.
+    #[arg(long)]
+    pub skip_done: bool,
 }
 
 /// `hysfric check`.
@@ -244,18 +266,53 @@ pub struct SpectralArgs {
 #[derive(Args)]
 pub struct SweepArgs {
     /// Scene files and/or directories of scene files.
-    #[arg(required = true)]
+    #[arg(required_unless_present = "collect", conflicts_with = "collect")]
     pub inputs: Vec<PathBuf>,
     /// Parallel jobs, at least 1 [default: number of cores].
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..), conflicts_with = "slurm")]
     pub jobs: Option<u64>,
-    /// Output directory.
-    #[arg(long, default_value = "out/sweep")]
+    /// Output directory (the study directory).
+    #[arg(long, default_value = "out/sweep", conflicts_with = "slurm")]
     pub out: PathBuf,
     /// Override a key in every scene (as for `run`), e.g. --set mesh.contact_size_um=0.5
     /// for a quicker, coarser study. Repeatable.
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub overrides: Vec<String>,
+    /// Rerun the scenes that failed in an earlier sweep into the same directory (the others
+    /// that are done stay done).
+    #[arg(long)]
+    pub retry_failed: bool,
+    /// Write the study into DIR as a SLURM job array (DIR/sweep.sbatch) instead of running it.
+    #[arg(long, value_name = "DIR")]
+    pub slurm: Option<PathBuf>,
+    /// SLURM partition of the job array.
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// SLURM time limit per task, [D-]HH:MM:SS.
+    #[arg(long, requires = "slurm")]
+    pub time: Option<String>,
+    /// CPUs per task (also the task's RAYON_NUM_THREADS), at least 1.
+    #[arg(long, default_value_t = 1, requires = "slurm", value_parser = clap::value_parser!(u32).range(1..))]
+    pub cpus_per_task: u32,
+    /// Memory per task, e.g. 4G.
+    #[arg(long, requires = "slurm")]
+    pub mem: Option<String>,
+    /// Most tasks running at once (the %K of --array), at least 1.
+    #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u32).range(1..))]
+    pub array_limit: Option<u32>,
+    /// The hysfric binary the tasks run [default: this one].
+    #[arg(long, value_name = "PATH", requires = "slurm")]
+    pub hysfric: Option<PathBuf>,
+    /// Submit the job array with sbatch and print its job id.
+    #[arg(long, requires = "slurm")]
+    pub submit: bool,
+    /// Collect the study in DIR (local or SLURM): its table, the failed and the missing tasks;
+    /// exits 2 while any task is failed or missing.
+    #[arg(long, value_name = "DIR")]
+    pub collect: Option<PathBuf>,
+    /// With --collect: submit only the failed and missing tasks that SLURM no longer has queued.
+    #[arg(long, requires = "collect")]
+    pub resubmit: bool,
 }
 
 /// `hysfric bench`.

@@ -3,12 +3,14 @@
 //! through here.
 
 use std::fmt::Write as _;
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
+use crate::checkpoint::RunCheckpoint;
 use crate::error::AppError;
-use crate::output::{human_summary, write_run, RunResult};
+use crate::output::{human_summary, write_run, write_summary, Provenance, RunResult};
 use crate::scene::{EstimatorSpec, Scene};
-use crate::simulation::Simulation;
+use crate::simulation::{Checkpointing, Simulation};
 use crate::spectral_cmd::{self, SpectralSummary};
 
 /// What running a scene gave.
@@ -20,15 +22,73 @@ pub enum Outcome {
     Spectral(SpectralSummary),
 }
 
-/// Runs `scene` with its estimator and writes the results into `dir` (`summary.json`,
-/// `contact_pressure.csv`, and `history.csv` or `deformed_profile.csv`).
-pub fn run_scene(scene: Scene, dir: &Path) -> Result<Outcome, AppError> {
-    if let EstimatorSpec::Spectral { points } = scene.estimator {
-        return Ok(Outcome::Spectral(spectral_cmd::run(&scene, points, dir)?));
+/// Runs `scene` with its estimator and writes the results into `dir`: `summary.json` (the
+/// header with `complete: true` and the scene hash, the results, the resolved scene),
+/// `contact_pressure.csv`, and `history.csv` or `deformed_profile.csv`.
+///
+/// The scene runs resolved ([`Scene::resolved`]), so a sweep task loading the resolved file
+/// runs the very same computation. A transient run keeps `dir/checkpoint.bin` while it
+/// slides (every `output.checkpoint_every` steps and on an interrupt, which ends in
+/// [`AppError::Interrupted`]); with `resume` it continues from that checkpoint, which must be
+/// of this scene. A run that fails, a panic included (a bug, and its message says so),
+/// records its error in a `summary.json` with `complete: false` before the error is
+/// returned.
+pub fn run_scene(scene: Scene, dir: &Path, resume: bool) -> Result<Outcome, AppError> {
+    let scene = scene.resolved()?;
+    let hash = scene.hash()?;
+    let keep = Checkpointing {
+        dir: dir.to_path_buf(),
+        every: scene.output.checkpoint_every,
+        resume: if resume {
+            Some(RunCheckpoint::read(dir, &hash)?)
+        } else {
+            None
+        },
+        scene_hash: hash.clone(),
+    };
+    let outcome = match catch_unwind(AssertUnwindSafe(|| run_resolved(&scene, keep, dir))) {
+        Ok(r) => r,
+        Err(panic) => Err(AppError::Failed(panic_message(panic.as_ref()))),
+    };
+    match &outcome {
+        // An interrupted run is not a failure: its checkpoint says where it stands.
+        Ok(_) | Err(AppError::Interrupted { .. }) => {}
+        Err(e) => {
+            let failed = Provenance::failed(&hash, &e.to_string());
+            if let Err(w) = write_summary::<()>(dir, &failed, None, &scene) {
+                tracing::warn!("could not record the failure in {}: {w}", dir.display());
+            }
+        }
     }
-    let result = Simulation::new(scene)?.run()?;
+    outcome
+}
+
+/// Whether `dir` already holds a complete run of the scene with hash `hash`.
+pub fn is_done(dir: &Path, hash: &str) -> bool {
+    Provenance::read(dir).is_some_and(|p| p.complete && p.scene_hash == hash)
+}
+
+fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcome, AppError> {
+    let done = Provenance::complete(&keep.scene_hash);
+    if let EstimatorSpec::Spectral { points } = scene.estimator {
+        let summary = spectral_cmd::run(scene, points, dir)?;
+        write_summary(dir, &done, Some(&summary), scene)?;
+        return Ok(Outcome::Spectral(summary));
+    }
+    let result = Simulation::new(scene.clone())?.run_kept(Some(keep))?;
     write_run(dir, &result)?;
+    write_summary(dir, &done, Some(&result.summary), scene)?;
     Ok(Outcome::FiniteElement(Box::new(result)))
+}
+
+/// A panic's message as an error: what panicked, and that it is a bug to report.
+pub fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    format!("panicked: {what} (a bug: please report it with the scene)")
 }
 
 impl Outcome {
@@ -109,4 +169,38 @@ pub fn describe_model(scene: &Scene) -> Result<String, AppError> {
         scene.loading.pressure_mpa, scene.loading.speed_mm_s, scene.temperature_c
     );
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A panic becomes an error that says what panicked and that it is a bug.
+    #[test]
+    fn a_panic_becomes_a_bug_report() {
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let text = catch_unwind(|| panic!("index out of bounds")).unwrap_err();
+        let formatted = catch_unwind(|| panic!("row {} of {}", 3, 2)).unwrap_err();
+        std::panic::set_hook(hook);
+        let m = panic_message(text.as_ref());
+        assert!(m.starts_with("panicked: index out of bounds (a bug"), "{m}");
+        assert!(panic_message(formatted.as_ref()).contains("row 3 of 2"));
+    }
+
+    /// A run that fails records it in summary.json, with the scene's hash.
+    #[test]
+    fn a_failed_run_leaves_its_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = Scene::default_scene(&[
+            "estimator=Spectral(points: 256)".into(),
+            "loading.pressure_mpa=1e6".into(),
+        ])
+        .unwrap();
+        let hash = scene.hash().unwrap();
+        let err = run_scene(scene, dir.path(), false).unwrap_err();
+        let p = Provenance::read(dir.path()).unwrap();
+        assert_eq!(p, Provenance::failed(&hash, &err.to_string()));
+        assert!(!is_done(dir.path(), &hash));
+    }
 }

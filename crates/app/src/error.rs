@@ -35,6 +35,23 @@ pub enum AppError {
     /// check): what failed and where to look.
     #[error("{0}")]
     Failed(String),
+    /// The run was interrupted (Ctrl-C, SIGTERM) and stopped at a step boundary with a
+    /// checkpoint; exit code 130.
+    #[error("interrupted after {steps} sliding steps ({slid_um:.3} µm slid); the checkpoint is {}/checkpoint.bin: resume with the same scene and --resume {}", dir.display(), dir.display())]
+    Interrupted {
+        /// The run directory that holds the checkpoint.
+        dir: std::path::PathBuf,
+        /// Sliding steps done.
+        steps: usize,
+        /// Distance slid, µm.
+        slid_um: f64,
+    },
+    /// A sweep was interrupted; exit code 130.
+    #[error("the sweep was interrupted with {unfinished} scenes unfinished (those that were sliding kept a checkpoint); run the same sweep again to continue them")]
+    SweepInterrupted {
+        /// Scenes not started or stopped at a checkpoint.
+        unfinished: usize,
+    },
     /// The computation failed.
     #[error(transparent)]
     Fe(#[from] fe_core::FeError),

@@ -8,20 +8,23 @@
 //! Unit conversions happen here and only here: scenes are in µm, MPa, mm/s, °C; the core works
 //! in µm–MPa–s.
 
+pub mod checkpoint;
 pub mod cli;
 pub mod commands;
 pub mod curves;
 pub mod dispatch;
 pub mod error;
 pub mod fit_cmd;
+pub mod interrupt;
 pub mod output;
 pub mod overrides;
+pub mod resolved;
 pub mod scene;
 pub mod simulation;
 pub mod spectral_cmd;
 pub mod steady_curve;
+pub mod study;
 pub mod svg;
-pub mod sweep;
 pub mod tangent_cmd;
 pub mod wiring;
 

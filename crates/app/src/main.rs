@@ -1,6 +1,7 @@
 //! The `hysfric` command line: parses it, sets up logging, runs the subcommand, and on error
 //! prints `error: …` and exits with code 2.
 
+use std::io::IsTerminal;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -17,9 +18,16 @@ fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
+        // Colour codes only for a terminal: logs of sweeps and SLURM tasks are files.
+        .with_ansi(std::io::stderr().is_terminal())
         .init();
+    hysfric::interrupt::install();
     match hysfric::commands::dispatch(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e @ (hysfric::AppError::Interrupted { .. } | hysfric::AppError::SweepInterrupted { .. })) => {
+            eprintln!("stopped: {e}");
+            ExitCode::from(hysfric::interrupt::EXIT_CODE)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

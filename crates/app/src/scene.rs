@@ -61,6 +61,9 @@ pub struct Scene {
     /// `estimator: FiniteElement`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub procedure: Option<Procedure>,
+    /// What a run keeps besides its results (not part of the scene hash).
+    #[serde(default)]
+    pub output: OutputSettings,
     /// Directory that relative paths in the scene (material files) are taken from.
     #[serde(skip)]
     pub base_dir: Option<std::path::PathBuf>,
@@ -81,6 +84,22 @@ pub struct Block {
 impl Default for Block {
     fn default() -> Self {
         Self { height_um: 500.0 }
+    }
+}
+
+/// What a run keeps besides its results; these keys do not change the computation, so they
+/// are left out of the scene hash.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSettings {
+    /// Transient runs: write `checkpoint.bin` every this many sliding steps, to resume from
+    /// after a kill (default 100; 0: only when interrupted by Ctrl-C or SIGTERM).
+    pub checkpoint_every: usize,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self { checkpoint_every: 100 }
     }
 }
 

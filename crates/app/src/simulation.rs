@@ -6,7 +6,10 @@ use fe_core::face_spacing::FaceSpacing;
 use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
 use fe_core::model::CellModel;
-use fe_core::sliding::{SlidingReport, SlidingSettings};
+use fe_core::sliding::{
+    slide_monitored, Boundary, SlideBegin, SlideCheckpoint, SlideEnd, SlideMonitor, SlidingReport, SlidingSettings,
+    Unmonitored,
+};
 use fe_core::LinearSolver;
 use fe_core::SlidingHistory;
 use fe_core::{CellState, FrictionEstimator};
@@ -15,6 +18,7 @@ use postproc::contact_patch::{summarize, ContactSummary};
 use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
 use surface::SurfaceSpec;
 
+use crate::checkpoint::RunCheckpoint;
 use crate::error::AppError;
 use crate::output::{
     ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
@@ -25,6 +29,58 @@ use crate::wiring;
 pub(crate) mod face;
 mod stability;
 mod steady;
+
+/// How a transient run keeps checkpoints ([`crate::checkpoint`]) and whether it resumes one.
+#[derive(Debug, Clone)]
+pub struct Checkpointing {
+    /// The run directory (`checkpoint.bin` goes there).
+    pub dir: std::path::PathBuf,
+    /// A checkpoint every this many sliding steps (0: only when interrupted).
+    pub every: usize,
+    /// The resolved-scene hash the checkpoints carry.
+    pub scene_hash: String,
+    /// The checkpoint to resume.
+    pub resume: Option<RunCheckpoint>,
+}
+
+/// Writes the checkpoints of a slide: periodic ones, and one on an interrupt, after which the
+/// slide stops.
+struct Keeper<'a> {
+    keep: &'a Checkpointing,
+    indentation: &'a IndentationReport,
+    started: Instant,
+    prior_s: f64,
+}
+
+impl SlideMonitor for Keeper<'_> {
+    fn boundary(&mut self, steps: usize) -> Boundary {
+        if crate::interrupt::requested() {
+            Boundary::Stop
+        } else if self.keep.every > 0 && steps.is_multiple_of(self.keep.every) {
+            Boundary::Checkpoint
+        } else {
+            Boundary::Continue
+        }
+    }
+
+    fn checkpoint(&mut self, slide: &SlideCheckpoint) -> Result<(), fe_core::FeError> {
+        let c = RunCheckpoint {
+            scene_hash: self.keep.scene_hash.clone(),
+            hysfric_version: crate::output::HYSFRIC_VERSION.into(),
+            elapsed_s: self.prior_s + self.started.elapsed().as_secs_f64(),
+            indentation: self.indentation.clone(),
+            slide: slide.clone(),
+        };
+        c.write(&self.keep.dir)
+            .map_err(|e| fe_core::FeError::Invalid(format!("checkpoint: {e}")))?;
+        tracing::info!(
+            steps = slide.report.steps,
+            slid_um = slide.slid_um(),
+            "checkpoint written"
+        );
+        Ok(())
+    }
+}
 
 /// A scene made ready to run.
 pub struct Simulation {
@@ -37,6 +93,8 @@ pub struct Simulation {
     linear: material::linear_viscoelastic::LinearViscoelastic,
     /// |E*| at the loading frequency, MPa (contact penalty and closed-form reference).
     loading_modulus: f64,
+    /// Wall-clock seconds of the run before it was resumed.
+    prior_s: f64,
 }
 
 impl Simulation {
@@ -77,6 +135,7 @@ impl Simulation {
             mesh_s,
             linear,
             loading_modulus,
+            prior_s: 0.0,
         })
     }
 
@@ -114,21 +173,43 @@ impl Simulation {
 
     /// Indents the cell, slides it when the scene has a speed, and reports; with
     /// `procedure: SteadyState` solves for the steady sliding state instead.
-    pub fn run(mut self) -> Result<RunResult, AppError> {
+    pub fn run(self) -> Result<RunResult, AppError> {
+        self.run_kept(None)
+    }
+
+    /// [`Simulation::run`] keeping checkpoints while sliding as `keep` says, and resuming
+    /// its checkpoint when it has one (the steady-state procedure keeps none).
+    pub fn run_kept(mut self, keep: Option<Checkpointing>) -> Result<RunResult, AppError> {
         if self.scene.procedure() == crate::scene::Procedure::SteadyState {
             return self.run_steady();
         }
-        let settings = wiring::indentation_settings(&self.scene);
-        let (mut state, mut report) = indent(
-            &mut self.model,
-            self.solver.as_mut(),
-            self.scene.loading.pressure_mpa,
-            &settings,
-        )?;
+        let resumed = keep.as_ref().and_then(|k| k.resume.clone());
+        let (mut state, mut report, begin) = match resumed {
+            Some(c) => {
+                tracing::info!(slid_um = c.slide.slid_um(), "resuming the slide from its checkpoint");
+                self.prior_s = c.elapsed_s;
+                (
+                    c.slide.state.clone(),
+                    c.indentation,
+                    Some(SlideBegin::Resume(Box::new(c.slide))),
+                )
+            }
+            None => {
+                let settings = wiring::indentation_settings(&self.scene);
+                let (state, report) = indent(
+                    &mut self.model,
+                    self.solver.as_mut(),
+                    self.scene.loading.pressure_mpa,
+                    &settings,
+                )?;
+                (state, report, None)
+            }
+        };
         let mut slid = None;
         if self.scene.loading.speed_mm_s > 0.0 {
             let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
-            let (slid_state, sr) = self.slide(state, &report, &s)?;
+            let begin = begin.unwrap_or_else(|| SlideBegin::Start(state, self.sliding_start(&report)));
+            let (slid_state, sr) = self.slide(begin, &report, &s, keep.as_ref())?;
             state = slid_state;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
@@ -204,7 +285,7 @@ impl Simulation {
             accepted_loose_steps: report.loose_solves,
             max_penetration_um: report.max_penetration,
             top_displacement_um: report.top_displacement,
-            wall_s: self.start.elapsed().as_secs_f64(),
+            wall_s: self.prior_s + self.start.elapsed().as_secs_f64(),
             timings: Timings {
                 mesh_s: self.mesh_s,
                 assembly_s: report.assembly_seconds,
@@ -248,12 +329,24 @@ impl Simulation {
         })
     }
 
-    /// Acceleration and steady sliding after the indentation.
+    /// Where sliding starts after the indentation `ind`.
+    fn sliding_start(&self, ind: &IndentationReport) -> fe_core::sliding::SlidingStart {
+        fe_core::sliding::SlidingStart {
+            time_s: self.scene.loading.indentation_time_s,
+            stored_energy: ind.stored_energy,
+            dissipation: ind.dissipation,
+        }
+    }
+
+    /// Acceleration and steady sliding from `begin`, checkpointed as `keep` says; a run
+    /// interrupted at a step boundary ends in [`AppError::Interrupted`] after its checkpoint
+    /// is written, and a finished one removes its checkpoint.
     fn slide(
         &mut self,
-        state: CellState,
+        begin: SlideBegin,
         ind: &IndentationReport,
         s: &SlidingSettings,
+        keep: Option<&Checkpointing>,
     ) -> Result<(CellState, SlidingReport), AppError> {
         let observe = |m: &CellModel, st: &CellState| {
             let c = summarize(
@@ -264,20 +357,51 @@ impl Simulation {
             );
             (c.contact_fraction, c.penetration_um)
         };
-        let start = fe_core::sliding::SlidingStart {
-            time_s: self.scene.loading.indentation_time_s,
-            stored_energy: ind.stored_energy,
-            dissipation: ind.dissipation,
+        let Some(keep) = keep else {
+            let mut monitor = Unmonitored;
+            return match slide_monitored(
+                &mut self.model,
+                self.solver.as_mut(),
+                begin,
+                s,
+                &observe,
+                &ForceEstimator,
+                &mut monitor,
+            )? {
+                SlideEnd::Finished(state, report) => Ok((state, report)),
+                SlideEnd::Stopped(_) => Err(AppError::Invalid("an unmonitored slide stopped".into())),
+            };
         };
-        Ok(fe_core::sliding::slide(
+        let _sliding = crate::interrupt::Sliding::begin();
+        let mut keeper = Keeper {
+            keep,
+            indentation: ind,
+            started: self.start,
+            prior_s: self.prior_s,
+        };
+        let end = slide_monitored(
             &mut self.model,
             self.solver.as_mut(),
-            state,
-            start,
+            begin,
             s,
             &observe,
             &ForceEstimator,
-        )?)
+            &mut keeper,
+        )?;
+        match end {
+            SlideEnd::Finished(state, report) => {
+                let file = crate::checkpoint::path(&keep.dir);
+                if file.exists() {
+                    std::fs::remove_file(&file).map_err(|source| AppError::Io { path: file, source })?;
+                }
+                Ok((state, report))
+            }
+            SlideEnd::Stopped(c) => Err(AppError::Interrupted {
+                dir: keep.dir.clone(),
+                steps: c.report.steps,
+                slid_um: c.slid_um(),
+            }),
+        }
     }
 
     /// The estimators and the energy balance of a sliding run `sr` made with settings `s`, and

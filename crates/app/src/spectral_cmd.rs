@@ -128,8 +128,8 @@ pub fn solve(
     Ok((sol, summary))
 }
 
-/// `hysfric run` of a spectral scene: writes summary.json, contact_pressure.csv and
-/// deformed_profile.csv.
+/// `hysfric run` of a spectral scene: solves it and writes contact_pressure.csv and
+/// deformed_profile.csv (`summary.json` is the caller's, [`crate::output::write_summary`]).
 pub fn run(scene: &Scene, points: usize, dir: &Path) -> Result<SpectralSummary, AppError> {
     let lv = material(scene)?;
     let (sol, summary) = solve(scene, &lv, points, scene.loading.speed_mm_s, scene.temperature_c, None)?;
@@ -137,8 +137,6 @@ pub fn run(scene: &Scene, points: usize, dir: &Path) -> Result<SpectralSummary, 
         path: dir.to_path_buf(),
         source,
     })?;
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| AppError::Invalid(e.to_string()))?;
-    write_atomic(&dir.join("summary.json"), &(json + "\n"))?;
     let mut p = String::from("x_um,pressure_mpa\n");
     let mut d = String::from("x_um,rubber_surface_um,rigid_profile_um\n");
     for j in 0..sol.x.len() {

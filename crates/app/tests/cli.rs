@@ -393,43 +393,144 @@ fn sweep_runs_scenes_resumably_and_tabulates() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(dir.path().join("scenes")).unwrap();
     let material = concat!(env!("CARGO_MANIFEST_DIR"), "/../../materials/one_term_example.ron");
-    for (name, speed) in [("a", 3.0), ("b", 30.0)] {
+    // a and b run; c resolves but fails when run (a pressure far above the rubber's modulus);
+    // bad does not even parse.
+    for (name, speed, pressure) in [("a", 3.0, 0.5), ("b", 30.0, 0.5), ("c", 3.0, 5e5)] {
         std::fs::write(
             dir.path().join("scenes").join(format!("{name}.ron")),
             format!(
-                "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 1.0), material: File(path: \"{material}\"), temperature_c: -40.0, loading: (pressure_mpa: 0.5, speed_mm_s: {speed}), estimator: Spectral(points: 512))"
+                "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 1.0), material: File(path: \"{material}\"), temperature_c: -40.0, loading: (pressure_mpa: {pressure}, speed_mm_s: {speed}), estimator: Spectral(points: 512))"
             ),
         )
         .unwrap();
     }
     std::fs::write(dir.path().join("scenes/bad.ron"), "Scene(").unwrap();
     let o = hysfric(&["sweep", "scenes", "--jobs", "2", "--out", "sw"], dir.path());
-    // The failing scene does not stop the others, and the sweep says so in its exit code.
+    // The failing scenes do not stop the others, and the sweep says so in its exit code.
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("1 of 3 scenes failed (bad)"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("2 of 4 scenes failed (bad, c)"), "{}", stderr(&o));
     let table = std::fs::read_to_string(dir.path().join("sw/table.md")).unwrap();
     assert!(
-        table.contains("| a |") && table.contains("| b |") && table.contains("failed"),
+        table.contains("| a | 2.063e-3 |") && table.contains("| b |") && table.contains("| c | – |"),
         "{table}"
     );
+    assert!(table.contains("failed: invalid scene: loading.pressure_mpa"), "{table}");
     assert!(table.contains("| steps a contact |"), "{table}");
-    assert!(
-        std::fs::read_to_string(dir.path().join("sw/table.csv"))
-            .unwrap()
-            .lines()
-            .count()
-            == 4
-    );
-    // A second sweep skips what is done.
+    let csv = std::fs::read_to_string(dir.path().join("sw/table.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5);
+    // The failure is recorded where the scene's result would be, with the scene's hash.
+    let c: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("sw/c/summary.json")).unwrap()).unwrap();
+    assert_eq!(c["complete"], false);
+    assert_eq!(c["scene_hash"].as_str().map(str::len), Some(64));
+    let a = dir.path().join("sw/a/summary.json");
+    let stamp = std::fs::metadata(&a).unwrap().modified().unwrap();
+    // A second sweep skips what is done and leaves what failed...
     let o = hysfric(&["sweep", "scenes", "--out", "sw"], dir.path());
-    let table = String::from_utf8_lossy(&o.stdout);
-    assert!(table.contains("already done"), "{table}");
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        said.contains("0 ran, 2 already done, 2 failed before and left so"),
+        "{said}"
+    );
+    // ...which --retry-failed reruns, alone (bad cannot run until it is fixed).
+    let o = hysfric(&["sweep", "scenes", "--out", "sw", "--retry-failed"], dir.path());
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("1 ran, 2 already done, 1 failed before"), "{said}");
+    assert_eq!(std::fs::metadata(&a).unwrap().modified().unwrap(), stamp);
+    // Another --set is another scene: its summaries are not reused.
+    let o = hysfric(
+        &["sweep", "scenes", "--out", "sw", "--set", "loading.speed_mm_s=10.0"],
+        dir.path(),
+    );
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("3 ran, 0 already done"), "{said}");
+    // The collector reads the same table back, and says what is missing.
+    let o = hysfric(&["sweep", "--collect", "sw"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("failed       3 c: invalid scene"));
     // Zero jobs or zero bench repeats are refused, not silently mended.
     for args in [&["sweep", "scenes", "--jobs", "0"][..], &["bench", "--repeat", "0"][..]] {
         let o = hysfric(args, dir.path());
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         assert!(stderr(&o).contains("0 is not in 1.."), "{args:?}: {}", stderr(&o));
     }
+}
+
+/// `run --skip-done` runs a scene once; another scene into the same directory runs.
+#[test]
+fn run_skip_done_skips_only_the_same_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = [
+        "--set",
+        "estimator=Spectral(points: 512)",
+        "--set",
+        "loading.speed_mm_s=3.0",
+    ];
+    let mut args = vec!["run", "--out", "r", "--skip-done"];
+    args.extend(set);
+    let o = hysfric(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("spectral  µ"));
+    let o = hysfric(&args, dir.path());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("already holds a complete run"));
+    args.extend(["--set", "loading.pressure_mpa=0.5"]);
+    let o = hysfric(&args, dir.path());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("spectral  µ"));
+}
+
+/// A SLURM study is written, not run, without --submit: the script passes `bash -n`, the
+/// collector finds every task missing, and options SLURM would refuse are refused here.
+#[test]
+fn sweep_writes_a_slurm_job_array() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/paper");
+    let a = format!("{paper}/A_25C_joint40.ron");
+    let b = format!("{paper}/B_25C_joint40.ron");
+    let o = hysfric(
+        &[
+            "sweep",
+            &a,
+            &b,
+            "--slurm",
+            "st",
+            "--array-limit",
+            "1",
+            "--time",
+            "0:30:00",
+            "--mem",
+            "2G",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let script = std::fs::read_to_string(dir.path().join("st/sweep.sbatch")).unwrap();
+    assert!(
+        script.contains("#SBATCH --array=0-1%1\n#SBATCH --cpus-per-task=1"),
+        "{script}"
+    );
+    assert!(script.contains("--skip-done"), "{script}");
+    let check = Command::new("bash")
+        .arg("-n")
+        .arg(dir.path().join("st/sweep.sbatch"))
+        .output()
+        .unwrap();
+    assert!(check.status.success());
+    assert!(dir.path().join("st/scenes/0001.ron").exists() && dir.path().join("st/logs").is_dir());
+    let o = hysfric(&["sweep", "--collect", "st"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("2 of 2 have no result yet (A_25C_joint40, B_25C_joint40)"),
+        "{}",
+        stderr(&o)
+    );
+    for (flag, value) in [("--time", "1h"), ("--mem", "lots"), ("--partition", "a;b")] {
+        let o = hysfric(&["sweep", &a, "--slurm", "st", flag, value], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{flag}");
+        assert!(stderr(&o).contains(flag), "{flag}: {}", stderr(&o));
+    }
+    let o = hysfric(&["sweep", "--collect", "nowhere"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("manifest.json"), "{}", stderr(&o));
 }
 
 /// A scene nested 20 000 brackets deep, through `--set` (the patcher) and as a `--set` value:

@@ -1,7 +1,7 @@
 //! The `FrictionEstimator` port: a friction coefficient from a sliding record.
 
 /// One recorded step of a sliding run (units µm–MPa–s, per unit depth).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SlidingSample {
     /// Time, s.
     pub time_s: f64,
@@ -29,7 +29,7 @@ pub struct SlidingSample {
 }
 
 /// The record an estimator reads.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SlidingHistory {
     /// Surface period, µm (averages are taken over whole periods).
     pub period_um: f64,

@@ -8,7 +8,7 @@
 //! fields.
 
 /// The committed state of the cell and the trial history of the last evaluation.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CellState {
     /// Free unknowns of the committed configuration, µm.
     pub u: Vec<f64>,

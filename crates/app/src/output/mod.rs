@@ -5,11 +5,13 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 mod summary;
+mod summary_file;
 
 pub use summary::{
     ModelDescription, RunResult, RunSummary, SlidingSummary, SteadySummary, Timings, WestergaardReference,
     MIN_STEPS_PER_CONTACT,
 };
+pub use summary_file::{write_summary, Provenance, HYSFRIC_VERSION};
 
 use crate::error::AppError;
 
@@ -27,11 +29,10 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), AppError> {
     std::fs::rename(&tmp, path).map_err(io(path))
 }
 
-/// Writes `summary.json` and `contact_pressure.csv` into `dir` (created if needed).
+/// Writes `contact_pressure.csv` and, after a slide, `history.csv` into `dir` (created if
+/// needed); `summary.json` is [`write_summary`]'s.
 pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
-    let json = serde_json::to_string_pretty(&result.summary).map_err(|e| AppError::Invalid(e.to_string()))?;
-    write_atomic(&dir.join("summary.json"), &(json + "\n"))?;
     let mut csv = String::from("x_um,pressure_mpa\n");
     for n in &result.contact_nodes {
         let _ = writeln!(csv, "{:.6},{:.8e}", n.position[0], n.pressure);

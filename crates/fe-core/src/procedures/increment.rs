@@ -53,7 +53,7 @@ pub(crate) fn cut_back(ds: f64, spacing: f64, stages: usize) -> (f64, usize) {
 /// The current increment: the one of a step that needed cut-backs is kept, and it is doubled
 /// back (up to the nominal one) after four steps in a row that converged at the first
 /// attempt.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct IncrementControl {
     /// The nominal increment, µm.
     nominal: f64,

@@ -55,7 +55,7 @@ impl Default for IndentationSettings {
 }
 
 /// What the indentation did and how long it took.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IndentationReport {
     /// Converged load increments (including the contact search solves).
     pub steps: usize,

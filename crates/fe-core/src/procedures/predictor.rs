@@ -21,6 +21,13 @@ pub(crate) struct Predictor {
     coulomb: bool,
 }
 
+/// The part of a [`Predictor`] that a checkpoint keeps.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(crate) struct PredictorMemory {
+    unexplained: Option<Vec<f64>>,
+    record_is_whole: bool,
+}
+
 /// A step's prediction: the field translated with the surface, and the trial to start from.
 pub(crate) struct Prediction {
     pub(crate) translated: Vec<f64>,
@@ -29,12 +36,25 @@ pub(crate) struct Prediction {
 
 impl Predictor {
     pub(crate) fn new(model: &CellModel, n: usize) -> Self {
+        Self::remembering(model, n, PredictorMemory::default())
+    }
+
+    /// A predictor for `model` that starts from a checkpoint's `memory`.
+    pub(crate) fn remembering(model: &CellModel, n: usize, memory: PredictorMemory) -> Self {
         Self {
             translation: RowTranslation::new(&model.mesh),
-            unexplained: None,
-            record_is_whole: false,
+            unexplained: memory.unexplained,
+            record_is_whole: memory.record_is_whole,
             carried: vec![0.0; n],
             coulomb: model.has_interface_friction(),
+        }
+    }
+
+    /// What the predictor carries to the next step (the rest follows from the model).
+    pub(crate) fn memory(&self) -> PredictorMemory {
+        PredictorMemory {
+            unexplained: self.unexplained.clone(),
+            record_is_whole: self.record_is_whole,
         }
     }
 

@@ -23,7 +23,7 @@ use crate::linear_solver::LinearSolver;
 use crate::model::{CellModel, Evaluation};
 use crate::newton::{CellStep, Converged, NewtonSettings};
 use crate::procedures::increment::{cut_back, IncrementControl};
-use crate::procedures::predictor::Predictor;
+use crate::procedures::predictor::{Predictor, PredictorMemory};
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
 
@@ -53,7 +53,7 @@ pub struct SlidingSettings {
 }
 
 /// What a sliding run recorded.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SlidingReport {
     /// Per-step record (acceleration and constant speed).
     pub history: crate::friction_estimator::SlidingHistory,
@@ -107,6 +107,100 @@ pub fn slide(
     observe: ContactObserver,
     steady: &dyn FrictionEstimator,
 ) -> Result<(CellState, SlidingReport), FeError> {
+    let begin = SlideBegin::Start(state, start);
+    match slide_monitored(model, solver, begin, s, observe, steady, &mut Unmonitored)? {
+        SlideEnd::Finished(state, report) => Ok((state, report)),
+        SlideEnd::Stopped(_) => Err(FeError::Invalid("an unmonitored slide cannot stop".into())),
+    }
+}
+
+/// Where a slide starts: the indented cell, or a checkpoint of an earlier slide of the same
+/// model and settings.
+#[derive(Debug, Clone)]
+pub enum SlideBegin {
+    /// The end of the indentation.
+    Start(CellState, SlidingStart),
+    /// A checkpoint ([`SlideMonitor::checkpoint`]).
+    Resume(Box<SlideCheckpoint>),
+}
+
+/// How a slide ended.
+#[derive(Debug, Clone)]
+pub enum SlideEnd {
+    /// Steady, or at `max_periods`: the final state and the record.
+    Finished(CellState, SlidingReport),
+    /// Stopped at a step boundary on the monitor's request, with the checkpoint it was given.
+    Stopped(SlideCheckpoint),
+}
+
+/// What a slide does at a step boundary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Boundary {
+    /// Go on.
+    Continue,
+    /// Hand the monitor a checkpoint, then go on.
+    Checkpoint,
+    /// Hand the monitor a checkpoint and stop ([`SlideEnd::Stopped`]).
+    Stop,
+}
+
+/// Watches a slide at each step boundary: decides whether to keep a checkpoint and whether to
+/// stop (an interrupted run), and keeps the checkpoints it asks for.
+pub trait SlideMonitor {
+    /// After `steps` accepted sliding steps.
+    fn boundary(&mut self, steps: usize) -> Boundary;
+    /// Keeps `checkpoint` (writes it); an error stops the slide.
+    fn checkpoint(&mut self, checkpoint: &SlideCheckpoint) -> Result<(), FeError>;
+}
+
+/// The monitor of a slide that runs to its end.
+pub struct Unmonitored;
+
+impl SlideMonitor for Unmonitored {
+    fn boundary(&mut self, _steps: usize) -> Boundary {
+        Boundary::Continue
+    }
+    fn checkpoint(&mut self, _checkpoint: &SlideCheckpoint) -> Result<(), FeError> {
+        Ok(())
+    }
+}
+
+/// Everything a slide carries from one step boundary to the next. A slide resumed from it
+/// with the same model and settings continues exactly as the uninterrupted one: the same
+/// arithmetic on the same numbers, so the same results bit for bit (the model, the solver
+/// and the predictor's translation operator are rebuilt from the scene).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SlideCheckpoint {
+    /// The committed cell state: fields, branch history, contact multipliers, stick points.
+    pub state: CellState,
+    /// The record so far (the sample history, counts and per-period µ).
+    pub report: SlidingReport,
+    predictor: PredictorMemory,
+    increment: IncrementControl,
+    sample: SlidingSample,
+    slid: f64,
+    time: f64,
+    steady_slid: f64,
+    next_period_end: f64,
+}
+
+impl SlideCheckpoint {
+    /// Distance slid, µm.
+    pub fn slid_um(&self) -> f64 {
+        self.slid
+    }
+}
+
+/// [`slide`] from `begin`, with `monitor` asked at every step boundary.
+pub fn slide_monitored(
+    model: &mut CellModel,
+    solver: &mut dyn LinearSolver,
+    begin: SlideBegin,
+    s: &SlidingSettings,
+    observe: ContactObserver,
+    steady: &dyn FrictionEstimator,
+    monitor: &mut dyn SlideMonitor,
+) -> Result<SlideEnd, FeError> {
     if !(s.speed.is_finite() && s.speed > 0.0 && s.slide_increment > 0.0) {
         return Err(FeError::Invalid(
             "sliding needs a positive speed and slide increment".into(),
@@ -116,12 +210,17 @@ pub fn slide(
         .dofs
         .top_vertical
         .ok_or_else(|| FeError::Invalid("sliding needs the shared-vertical top".into()))?;
-    let mut run = Sliding::begin(model, solver, state, s, top, observe)?;
-    run.record_start(start)?;
     // Slide distance of the acceleration: v t_acc / 2.
     let acc_distance = 0.5 * s.speed * s.acceleration_time;
-    let mut steady_slid = 0.0;
-    let mut next_period_end = if acc_distance > 0.0 { f64::INFINITY } else { run.period };
+    let mut run = match begin {
+        SlideBegin::Start(state, start) => {
+            let mut run = Sliding::begin(model, solver, state, s, top, observe)?;
+            run.record_start(start)?;
+            run.next_period_end = if acc_distance > 0.0 { f64::INFINITY } else { run.period };
+            run
+        }
+        SlideBegin::Resume(checkpoint) => Sliding::resume(model, solver, *checkpoint, s, top, observe)?,
+    };
     loop {
         let accelerating = run.slid < acc_distance - 1e-12;
         let ds = if accelerating {
@@ -132,18 +231,27 @@ pub fn slide(
         run.step(ds, acc_distance)?;
         if accelerating && run.slid >= acc_distance - 1e-12 {
             run.report.steady_start = run.report.history.samples.len() - 1;
-            steady_slid = run.slid;
-            next_period_end = run.slid + run.period;
+            run.steady_slid = run.slid;
+            run.next_period_end = run.slid + run.period;
         }
-        if !accelerating && run.slid >= next_period_end - 1e-9 {
+        if !accelerating && run.slid >= run.next_period_end - 1e-9 {
             if run.period_ended(steady) {
                 break;
             }
-            next_period_end += run.period;
+            run.next_period_end += run.period;
+        }
+        match monitor.boundary(run.report.steps) {
+            Boundary::Continue => {}
+            Boundary::Checkpoint => monitor.checkpoint(&run.checkpoint())?,
+            Boundary::Stop => {
+                let checkpoint = run.checkpoint();
+                monitor.checkpoint(&checkpoint)?;
+                return Ok(SlideEnd::Stopped(checkpoint));
+            }
         }
     }
-    run.report.periods = (run.slid - steady_slid) / run.period;
-    Ok((run.state, run.report))
+    run.report.periods = (run.slid - run.steady_slid) / run.period;
+    Ok(SlideEnd::Finished(run.state, run.report))
 }
 
 /// A running slide: the model, its state, the record and the step controls.
@@ -167,6 +275,11 @@ struct Sliding<'m, 'o> {
     spacing: f64,
     slid: f64,
     time: f64,
+    /// Slide distance where constant speed began, µm.
+    steady_slid: f64,
+    /// Slide distance at which the current constant-speed period ends, µm (∞ while
+    /// accelerating).
+    next_period_end: f64,
 }
 
 impl<'m, 'o> Sliding<'m, 'o> {
@@ -202,7 +315,52 @@ impl<'m, 'o> Sliding<'m, 'o> {
             top,
             slid: 0.0,
             time: 0.0,
+            steady_slid: 0.0,
+            next_period_end: f64::INFINITY,
         })
+    }
+
+    /// The slide as it was at `c`.
+    fn resume(
+        model: &'m mut CellModel,
+        solver: &'m mut dyn LinearSolver,
+        c: SlideCheckpoint,
+        settings: &'m SlidingSettings,
+        top: usize,
+        observe: ContactObserver<'o>,
+    ) -> Result<Self, FeError> {
+        if c.state.u.len() != model.size() {
+            return Err(FeError::Invalid(format!(
+                "the checkpoint has {} unknowns, the model {}: it is of another mesh",
+                c.state.u.len(),
+                model.size()
+            )));
+        }
+        let mut run = Self::begin(model, solver, c.state, settings, top, observe)?;
+        run.predictor = Predictor::remembering(run.model, run.model.size(), c.predictor);
+        run.report = c.report;
+        run.increment = c.increment;
+        run.sample = c.sample;
+        run.slid = c.slid;
+        run.time = c.time;
+        run.steady_slid = c.steady_slid;
+        run.next_period_end = c.next_period_end;
+        Ok(run)
+    }
+
+    /// What the slide carries to its next step.
+    fn checkpoint(&self) -> SlideCheckpoint {
+        SlideCheckpoint {
+            state: self.state.clone(),
+            report: self.report.clone(),
+            predictor: self.predictor.memory(),
+            increment: self.increment,
+            sample: self.sample,
+            slid: self.slid,
+            time: self.time,
+            steady_slid: self.steady_slid,
+            next_period_end: self.next_period_end,
+        }
     }
 
     /// The first record: the Coulomb interface acts from here on (its stick points start
