@@ -129,6 +129,12 @@ pub fn describe_model(scene: &Scene) -> Result<String, AppError> {
     if let EstimatorSpec::Spectral { points } = scene.estimator {
         let surface = scene.surface.build_in(scene.base_dir.as_deref())?;
         let lv = spectral_cmd::material(scene)?;
+        postproc::spectral::SpectralSettings {
+            points,
+            ..Default::default()
+        }
+        .validate()
+        .map_err(|e| AppError::Invalid(e.to_string()))?;
         let _ = writeln!(out, "scene is valid (spectral estimator)");
         let _ = writeln!(out, "surface   {}", surface.describe());
         let _ = writeln!(

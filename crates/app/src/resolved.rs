@@ -66,12 +66,12 @@ impl Scene {
         let mut hasher = Sha256::new();
         hasher.update(resolved.canonical_ron()?.as_bytes());
         if let SurfaceSpec::Measured { path, .. } = &resolved.surface {
-            let bytes = std::fs::read(path).map_err(|source| AppError::Io {
+            let text = fe_core::input_file::read_text(path).map_err(|source| AppError::Io {
                 path: path.clone(),
                 source,
             })?;
             hasher.update(b"\nprofile\n");
-            hasher.update(&bytes);
+            hasher.update(text.as_bytes());
         }
         Ok(hasher.finalize().iter().map(|b| format!("{b:02x}")).collect())
     }

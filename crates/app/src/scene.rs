@@ -315,7 +315,7 @@ impl Scene {
 
     /// Reads a scene file.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Self, AppError> {
-        let text = std::fs::read_to_string(path).map_err(|source| AppError::Io {
+        let text = fe_core::input_file::read_text(path).map_err(|source| AppError::Io {
             path: path.to_path_buf(),
             source,
         })?;

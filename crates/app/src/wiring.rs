@@ -19,6 +19,10 @@ use crate::scene::{ElementSpec, EstimatorSpec, LineSearchSpec, Procedure, Scene,
 /// Fewest elements per shortest wavelength accepted.
 pub const MIN_ELEMENTS_PER_WAVELENGTH: f64 = 8.0;
 
+/// Tallest block, in surface periods: the contact field decays like exp(−2πy/λ), so 100
+/// periods (the study's B block is 45) are far past any effect on µ.
+pub const MAX_BLOCK_PERIODS: f64 = 100.0;
+
 /// Checks what serde cannot, for the finite-element cell: the loading ([`validate_loading`])
 /// and the cell ([`validate_cell`]).
 pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppError> {
@@ -71,6 +75,15 @@ pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), Ap
     let hb = scene.block.height_um;
     if !(hb.is_finite() && hb > 0.0) {
         return Err(AppError::Invalid(format!("block.height_um must be positive, got {hb}")));
+    }
+    if hb > MAX_BLOCK_PERIODS * surface.period() {
+        return Err(AppError::Invalid(format!(
+            "block.height_um = {hb} µm is more than {MAX_BLOCK_PERIODS} periods ({:.4} µm): the contact field decays \
+             like exp(−2πy/λ) within a period or two, so the extra height only adds elements; use a block of at most \
+             {:.4} µm",
+            MAX_BLOCK_PERIODS * surface.period(),
+            MAX_BLOCK_PERIODS * surface.period()
+        )));
     }
     let relief = surface.peak_to_valley();
     if hb <= relief {

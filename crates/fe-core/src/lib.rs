@@ -30,6 +30,7 @@ pub mod element;
 pub mod error;
 pub mod face_spacing;
 pub mod friction_estimator;
+pub mod input_file;
 pub mod linear_solver;
 pub mod mesh;
 pub mod model;

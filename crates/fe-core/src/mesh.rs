@@ -25,6 +25,10 @@
 use crate::error::FeError;
 use crate::face_spacing::{FaceColumns, FaceSpacing};
 
+/// Most elements a cell may have: 2 · 10⁶ (the study's cells have 10³–10⁵; beyond this the
+/// branch history of a 40-term rubber alone passes 10 GB).
+pub const MAX_ELEMENTS: usize = 2_000_000;
+
 /// Parameters of the cell mesh (µm).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshSettings {
@@ -125,7 +129,7 @@ impl CellMesh {
         validate(s)?;
         let face = face_columns(s)?;
         let x = face_edges(&face, s.width);
-        let layers = plan_layers(s, &x);
+        let layers = plan_layers(s, &x)?;
         Ok(assemble_mesh(s, &layers, &face, &x))
     }
 
@@ -181,10 +185,13 @@ fn validate(s: &MeshSettings) -> Result<(), FeError> {
             s.contact_size, s.width
         )));
     }
-    if s.layers_per_level == 0 || s.min_columns < 2 || s.max_aspect < 1.0 || s.growth < 1.0 {
-        return Err(FeError::Mesh(
-            "layers_per_level ≥ 1, min_columns ≥ 2, max_aspect ≥ 1 and growth ≥ 1 are required".into(),
-        ));
+    let at_least_one = |v: f64| v.is_finite() && v >= 1.0;
+    if s.layers_per_level == 0 || s.min_columns < 2 || !at_least_one(s.max_aspect) || !at_least_one(s.growth) {
+        return Err(FeError::Mesh(format!(
+            "layers_per_level ≥ 1, min_columns ≥ 2, and finite max_aspect ≥ 1 and growth ≥ 1 are required, got \
+             {}, {}, {}, {}",
+            s.layers_per_level, s.min_columns, s.max_aspect, s.growth
+        )));
     }
     Ok(())
 }
@@ -277,11 +284,12 @@ fn coarsened(x: &[f64], edges: &[usize], min_columns: usize) -> Option<Vec<usize
     (next.len() < n && next.len() >= min_columns).then_some(next)
 }
 
-fn plan_layers(s: &MeshSettings, x: &[f64]) -> Vec<Layer> {
+fn plan_layers(s: &MeshSettings, x: &[f64]) -> Result<Vec<Layer>, FeError> {
     let finest = |edges: &[usize]| column_widths(x, edges).fold(f64::INFINITY, f64::min);
     let mut layers: Vec<Layer> = Vec::new();
     let mut edges: Vec<usize> = (0..x.len() - 1).collect();
     let mut in_level = 0;
+    let mut elements = 0usize;
     let mut y = 0.0;
     let mut dx = finest(&edges);
     let mut thickness = dx;
@@ -307,6 +315,15 @@ fn plan_layers(s: &MeshSettings, x: &[f64]) -> Vec<Layer> {
             };
             (thickness * s.growth).clamp(dx, cap)
         };
+        elements += edges.len();
+        if elements > MAX_ELEMENTS {
+            return Err(FeError::Mesh(format!(
+                "the block would need more than {MAX_ELEMENTS} elements ({} layers down to {y:.4} of {} µm); \
+                 use a coarser contact size, fewer layers per level, fewer columns at depth or a lower block",
+                layers.len(),
+                s.height
+            )));
+        }
         layers.push(Layer {
             thickness,
             edges: edges.clone(),
@@ -327,7 +344,7 @@ fn plan_layers(s: &MeshSettings, x: &[f64]) -> Vec<Layer> {
     let zone_height: f64 = zone.iter().map(|&i| layers[i].thickness).sum();
     let scale = (zone_height - excess) / zone_height;
     zone.iter().for_each(|&i| layers[i].thickness *= scale);
-    layers
+    Ok(layers)
 }
 
 fn assemble_mesh(s: &MeshSettings, layers: &[Layer], face: &FaceColumns, x: &[f64]) -> CellMesh {

@@ -44,6 +44,10 @@ pub struct Evaluation {
     pub nodes_in_contact: usize,
 }
 
+/// Most branch-history values a model may hold (each of committed and trial): 4 · 10⁸, i.e.
+/// 6.4 GB for both (the default scene holds 2 · 10⁶).
+pub const MAX_HISTORY_VALUES: usize = 400_000_000;
+
 /// Everything the cell model is built from.
 pub struct CellParts {
     /// The mesh.
@@ -101,6 +105,17 @@ impl CellModel {
                 "cell width {} µm differs from the surface period {} µm",
                 mesh.width,
                 surface.period()
+            )));
+        }
+        let history_values = 4 * law.history_len() * mesh.elements.len();
+        if history_values > MAX_HISTORY_VALUES {
+            return Err(FeError::Invalid(format!(
+                "the branch history would take {:.1} GB ({} elements × 4 points × {} values, twice: committed \
+                 and trial), more than the {:.1} GB allowed; use a coarser mesh, a lower block or fewer Prony terms",
+                2.0 * 8.0 * history_values as f64 / 1e9,
+                mesh.elements.len(),
+                law.history_len(),
+                2.0 * 8.0 * MAX_HISTORY_VALUES as f64 / 1e9
             )));
         }
         let dofs = DofMap::new(&mesh, top)?;

@@ -191,7 +191,8 @@ fn group_isotherms(rows: &[Row], origin: &str) -> Result<Vec<Isotherm>, Material
 
 /// Reads a DMTA CSV file.
 pub fn read_dmta(path: &Path) -> Result<DmtaData, MaterialError> {
-    let text = std::fs::read_to_string(path).map_err(|e| MaterialError::Invalid(format!("{}: {e}", path.display())))?;
+    let text =
+        fe_core::input_file::read_text(path).map_err(|e| MaterialError::Invalid(format!("{}: {e}", path.display())))?;
     parse_dmta(&text, &path.display().to_string())
 }
 

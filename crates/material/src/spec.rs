@@ -124,7 +124,7 @@ impl MaterialSpec {
 
     /// Reads a material file.
     pub fn load(path: &Path) -> Result<Self, MaterialError> {
-        let text = std::fs::read_to_string(path)
+        let text = fe_core::input_file::read_text(path)
             .map_err(|e| MaterialError::Invalid(format!("material file {}: {e}", path.display())))?;
         Self::from_ron(&text, &path.display().to_string())
     }

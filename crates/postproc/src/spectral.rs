@@ -102,6 +102,26 @@ impl Default for SpectralSettings {
 
 /// Solves steady sliding at speed `speed` (µm/s) and mean pressure `mean_pressure` (MPa);
 /// `modulus(ω)` is the plane-strain complex modulus at angular frequency ω ≥ 0 (rad/s).
+/// Most grid points a spectral solve takes: 2²² (65 536 resolve the study's narrowest
+/// contacts; each point costs about 1 kB of FFT buffers and iterates).
+pub const MAX_POINTS: usize = 1 << 22;
+
+impl SpectralSettings {
+    /// Checks the grid: 16 ≤ points ≤ [`MAX_POINTS`].
+    pub fn validate(&self) -> Result<(), SpectralError> {
+        let n = self.points;
+        if n < 16 {
+            return Err(SpectralError::Invalid(format!("points must be at least 16, got {n}")));
+        }
+        if n > MAX_POINTS {
+            return Err(SpectralError::Invalid(format!(
+                "points = {n} is more than {MAX_POINTS} (2^22); 65536 resolve the study's narrowest contacts"
+            )));
+        }
+        Ok(())
+    }
+}
+
 pub fn solve_spectral(
     surface: &dyn RoughSurface,
     modulus: &dyn Fn(f64) -> Complex<f64>,
@@ -111,9 +131,7 @@ pub fn solve_spectral(
     warm_start: Option<&[f64]>,
 ) -> Result<SpectralSolution, SpectralError> {
     let n = settings.points;
-    if n < 16 {
-        return Err(SpectralError::Invalid(format!("points must be at least 16, got {n}")));
-    }
+    settings.validate()?;
     if !(mean_pressure.is_finite() && mean_pressure > 0.0) {
         return Err(SpectralError::Invalid(format!(
             "mean pressure must be positive, got {mean_pressure}"

@@ -12,7 +12,8 @@ use crate::superposed::Superposed;
 
 /// Reads `x_um,height_um` samples.
 pub fn read_profile(path: &Path) -> Result<Vec<(f64, f64)>, SurfaceError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SurfaceError::Profile(format!("{}: {e}", path.display())))?;
+    let text =
+        fe_core::input_file::read_text(path).map_err(|e| SurfaceError::Profile(format!("{}: {e}", path.display())))?;
     let mut out = Vec::new();
     let mut header_seen = false;
     for (i, line) in text.lines().enumerate() {
@@ -36,6 +37,12 @@ pub fn read_profile(path: &Path) -> Result<Vec<(f64, f64)>, SurfaceError> {
                 )))
             }
         }
+    }
+    if out.is_empty() {
+        return Err(SurfaceError::Profile(format!(
+            "{}: no samples (expected lines x_um,height_um)",
+            path.display()
+        )));
     }
     Ok(out)
 }
