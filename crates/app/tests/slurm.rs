@@ -184,3 +184,75 @@ fn a_study_on_slurm_equals_the_local_sweep_and_survives_lost_tasks() {
     );
     println!("{}", table(&cluster));
 }
+
+/// A task stopped the way SLURM stops one at its time limit (SIGTERM to the batch step)
+/// writes a checkpoint; the resubmitted task resumes from it (the script passes --resume when
+/// it finds one) and ends with the uninterrupted run's results, bit for bit.
+#[test]
+#[ignore = "installs and starts a one-node SLURM (root, apt-get); run with --ignored"]
+fn a_task_stopped_at_its_time_limit_resumes_from_its_checkpoint() {
+    let up = Command::new(repo().join("scripts/slurm-single-node.sh"))
+        .arg("up")
+        .output()
+        .expect("the SLURM script runs");
+    assert!(up.status.success(), "SLURM did not come up:\n{}", text(&up));
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let scene = repo().join("scenes/default.ron").display().to_string();
+    let set = ["--set", PREVIEW, "--set", "output.checkpoint_every=0"];
+    let (local, cluster) = (tmp.path().join("local"), tmp.path().join("slurm"));
+    let (local_s, cluster_s) = (local.to_str().unwrap(), cluster.to_str().unwrap());
+    let mut args = vec!["sweep", "--out", local_s, &scene];
+    args.extend(set);
+    assert!(hysfric(&args).status.success());
+    let mut args = vec!["sweep", "--slurm", cluster_s, "--submit", &scene];
+    args.extend(set);
+    let o = hysfric(&args);
+    let job = text(&o)
+        .lines()
+        .find_map(|l| l.strip_prefix("submitted job "))
+        .and_then(|l| l.split(';').next())
+        .expect("a job id")
+        .to_string();
+    // Wait until the task is sliding (its log shows a period), then TERM it as a time limit would.
+    let log = cluster.join(format!("logs/{job}_0.out"));
+    let start = Instant::now();
+    while !std::fs::read_to_string(&log).is_ok_and(|t| t.contains("sliding period")) {
+        assert!(start.elapsed() < Duration::from_secs(120), "the task never slid");
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    let term = Command::new("scancel")
+        .args(["--batch", "--signal=TERM", &format!("{job}_0")])
+        .output()
+        .expect("scancel");
+    assert!(term.status.success(), "{}", text(&term));
+    let o = collect_until_done(cluster_s, Duration::from_secs(120));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let run = cluster.join("default");
+    assert!(
+        run.join("checkpoint.bin").exists(),
+        "{}",
+        std::fs::read_to_string(&log).unwrap()
+    );
+    let o = hysfric(&["sweep", "--collect", cluster_s, "--resubmit"]);
+    assert!(text(&o).contains("for 1 tasks"), "{}", text(&o));
+    let o = collect_until_done(cluster_s, Duration::from_secs(300));
+    assert!(o.status.success(), "{}", text(&o));
+    let resumed_log = std::fs::read_dir(cluster.join("logs"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| !p.ends_with(format!("{job}_0.out")))
+        .map(|p| std::fs::read_to_string(p).unwrap_or_default())
+        .collect::<String>();
+    assert!(!run.join("checkpoint.bin").exists());
+    let read = |dir: &Path| -> serde_json::Value {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("default/summary.json")).unwrap()).unwrap();
+        let m = v.as_object_mut().unwrap();
+        m.remove("wall_s");
+        m.remove("timings");
+        v
+    };
+    assert_eq!(read(&cluster), read(&local));
+    println!("first task's log:\n{}", std::fs::read_to_string(&log).unwrap());
+    println!("resumed task's log:\n{resumed_log}");
+}

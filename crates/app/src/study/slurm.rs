@@ -145,7 +145,8 @@ pub fn script(manifest: &Manifest, dir: &Path, options: &SlurmOptions) -> Result
          out=\"$dir/${{names[$index]}}\"\n\
          # A task stopped by its time limit (SIGTERM) left a checkpoint: continue from it.\n\
          if [ -f \"$out/checkpoint.bin\" ]; then where=(--resume \"$out\"); else where=(--out \"$out\"); fi\n\
-         exec \"$hysfric\" run \"$scene\" \"${{where[@]}}\" --skip-done\n",
+         # -v: the log shows the progress (periods, µ, checkpoints).\n\
+         exec \"$hysfric\" -v run \"$scene\" \"${{where[@]}}\" --skip-done\n",
         sh_quote(dir_text),
         sh_quote(&hysfric),
         names.join(" ")
