@@ -76,9 +76,44 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
         return Ok(Outcome::Spectral(summary));
     }
     let result = Simulation::new(scene.clone())?.run_kept(Some(keep))?;
+    refuse_non_finite(&result)?;
     write_run(dir, &result)?;
     write_summary(dir, &done, Some(&result.summary), scene)?;
     Ok(Outcome::FiniteElement(Box::new(result)))
+}
+
+/// Stops a run whose results hold a NaN or an infinity, naming them, before anything is
+/// written: no output file may carry one.
+fn refuse_non_finite(result: &RunResult) -> Result<(), AppError> {
+    let mut bad: Vec<String> = result.summary.non_finite().iter().map(|k| k.to_string()).collect();
+    let finite = |s: &fe_core::SlidingSample| {
+        [
+            s.time_s,
+            s.slide_um,
+            s.force_x,
+            s.force_y,
+            s.stored_energy,
+            s.viscous_dissipation,
+            s.friction_work,
+            s.external_work,
+            s.contact_fraction,
+            s.penetration_um,
+            s.top_displacement_um,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    };
+    if let Some(i) = result.history.samples.iter().position(|s| !finite(s)) {
+        bad.push(format!("the history from sample {i}"));
+    }
+    if bad.is_empty() {
+        return Ok(());
+    }
+    Err(AppError::Failed(format!(
+        "the run's {} came out NaN or infinite; nothing is written but this failure (a bug or a solve that \
+         went unstable: please report the scene)",
+        bad.join(", ")
+    )))
 }
 
 /// A panic's message as an error: what panicked, and that it is a bug to report.
@@ -192,6 +227,24 @@ mod tests {
         let m = panic_message(text.as_ref());
         assert!(m.starts_with("panicked: index out of bounds (a bug"), "{m}");
         assert!(panic_message(formatted.as_ref()).contains("row 3 of 2"));
+    }
+
+    /// A NaN in any result stops the run before it is written, naming the result.
+    #[test]
+    fn non_finite_results_are_refused_by_name() {
+        let scene =
+            Scene::default_scene(&["mesh.contact_size_um=1.0".into(), "loading.speed_mm_s=0.0".into()]).unwrap();
+        let mut result = Simulation::new(scene).unwrap().run().unwrap();
+        assert!(result.summary.non_finite().is_empty());
+        assert!(refuse_non_finite(&result).is_ok());
+        result.summary.penetration_um = f64::NAN;
+        result.summary.max_pressure_mpa = f64::INFINITY;
+        assert_eq!(result.summary.non_finite(), ["penetration_um", "max_pressure_mpa"]);
+        let e = refuse_non_finite(&result).unwrap_err().to_string();
+        assert!(
+            e.contains("penetration_um, max_pressure_mpa came out NaN or infinite"),
+            "{e}"
+        );
     }
 
     /// A run that fails records it in summary.json, with the scene's hash.

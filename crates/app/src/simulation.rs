@@ -50,6 +50,8 @@ struct Keeper<'a> {
     indentation: &'a IndentationReport,
     started: Instant,
     prior_s: f64,
+    /// The record up to the last converged step of a slide that failed.
+    partial: Option<SlidingReport>,
 }
 
 impl SlideMonitor for Keeper<'_> {
@@ -79,6 +81,10 @@ impl SlideMonitor for Keeper<'_> {
             "checkpoint written"
         );
         Ok(())
+    }
+
+    fn failed(&mut self, report: &SlidingReport) {
+        self.partial = Some(report.clone());
     }
 }
 
@@ -378,6 +384,7 @@ impl Simulation {
             indentation: ind,
             started: self.start,
             prior_s: self.prior_s,
+            partial: None,
         };
         let end = slide_monitored(
             &mut self.model,
@@ -387,7 +394,24 @@ impl Simulation {
             &observe,
             &ForceEstimator,
             &mut keeper,
-        )?;
+        );
+        let end = match end {
+            Ok(end) => end,
+            Err(e) => {
+                // Keep what was computed: the history up to the last converged step.
+                if let Some(report) = keeper.partial.take() {
+                    match crate::output::write_history(&keep.dir, &report.history) {
+                        Ok(()) => tracing::warn!(
+                            "the slide failed after {} steps; their history is in {}/history.csv",
+                            report.steps,
+                            keep.dir.display()
+                        ),
+                        Err(w) => tracing::warn!("could not keep the partial history: {w}"),
+                    }
+                }
+                return Err(e.into());
+            }
+        };
         match end {
             SlideEnd::Finished(state, report) => {
                 let file = crate::checkpoint::path(&keep.dir);

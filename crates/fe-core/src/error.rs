@@ -47,7 +47,39 @@ pub enum FeError {
         /// Why the last attempt failed.
         last_error: String,
     },
+    /// A sliding step failed at every cut-back.
+    #[error(
+        "sliding: gave up at t = {time_s:.6e} s, {slid_um:.4} µm slid (step {step}, {periods:.2} periods at speed) after \
+         {cutbacks} cut-backs; residual of each failed attempt [{shown}] µm·MPa; last: {last_error}",
+        shown = show_residuals(.residuals)
+    )]
+    SlideFailed {
+        /// Time reached, s.
+        time_s: f64,
+        /// Distance slid, µm.
+        slid_um: f64,
+        /// The step that failed (1-based).
+        step: usize,
+        /// Constant-speed periods slid so far.
+        periods: f64,
+        /// Cut-backs in the whole slide.
+        cutbacks: usize,
+        /// Final residual norm of each failed attempt of the step (NaN: the attempt failed
+        /// before a residual, e.g. in the linear solver).
+        residuals: Vec<f64>,
+        /// Why the last attempt failed.
+        last_error: String,
+    },
     /// Inputs that do not fit together.
     #[error("{0}")]
     Invalid(String),
+}
+
+/// `1.234e-3, NaN, …`: residual norms as the error message shows them.
+fn show_residuals(residuals: &[f64]) -> String {
+    residuals
+        .iter()
+        .map(|r| format!("{r:.3e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -39,30 +39,36 @@ pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
     }
     write_atomic(&dir.join("contact_pressure.csv"), &csv)?;
     if !result.history.samples.is_empty() {
-        let mut h =
-            String::from("time_s,slide_um,force_x,force_y,mu,allse,allcd,allfd,allwk,contact_fraction,penetration_um,top_displacement_um\n");
-        for s in &result.history.samples {
-            let mu = if s.force_y != 0.0 { -s.force_x / s.force_y } else { 0.0 };
-            let _ = writeln!(
-                h,
-                "{:.8e},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.6},{:.6},{:.8e}",
-                s.time_s,
-                s.slide_um,
-                s.force_x,
-                s.force_y,
-                mu,
-                s.stored_energy,
-                s.viscous_dissipation,
-                s.friction_work,
-                s.external_work,
-                s.contact_fraction,
-                s.penetration_um,
-                s.top_displacement_um
-            );
-        }
-        write_atomic(&dir.join("history.csv"), &h)?;
+        write_history(dir, &result.history)?;
     }
     Ok(())
+}
+
+/// Writes `history.csv`: one line per recorded sliding step.
+pub fn write_history(dir: &Path, history: &fe_core::SlidingHistory) -> Result<(), AppError> {
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut h =
+        String::from("time_s,slide_um,force_x,force_y,mu,allse,allcd,allfd,allwk,contact_fraction,penetration_um,top_displacement_um\n");
+    for s in &history.samples {
+        let mu = if s.force_y != 0.0 { -s.force_x / s.force_y } else { 0.0 };
+        let _ = writeln!(
+            h,
+            "{:.8e},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.6},{:.6},{:.8e}",
+            s.time_s,
+            s.slide_um,
+            s.force_x,
+            s.force_y,
+            mu,
+            s.stored_energy,
+            s.viscous_dissipation,
+            s.friction_work,
+            s.external_work,
+            s.contact_fraction,
+            s.penetration_um,
+            s.top_displacement_um
+        );
+    }
+    write_atomic(&dir.join("history.csv"), &h)
 }
 
 /// The short human summary printed after a run.

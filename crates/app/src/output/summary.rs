@@ -203,6 +203,49 @@ pub struct RunSummary {
     pub steady_state: Option<SteadySummary>,
 }
 
+impl RunSummary {
+    /// The results that came out NaN or infinite; none may reach `summary.json` (serde_json
+    /// would write them as `null`).
+    pub fn non_finite(&self) -> Vec<&'static str> {
+        let mut values = vec![
+            ("contact_fraction", self.contact_fraction),
+            ("penetration_um", self.penetration_um),
+            ("mean_pressure_mpa", self.mean_pressure_mpa),
+            ("max_pressure_mpa", self.max_pressure_mpa),
+            ("max_penetration_um", self.max_penetration_um),
+            ("top_displacement_um", self.top_displacement_um),
+        ];
+        if let Some(s) = &self.sliding {
+            values.extend([
+                ("mu_force", s.mu_force),
+                ("mu_energy", s.mu_energy),
+                ("mu_semi_analytical", s.mu_semi_analytical),
+                ("allse", s.allse),
+                ("allcd", s.allcd),
+                ("allfd", s.allfd),
+                ("external_work", s.external_work),
+                ("energy_balance_error", s.energy_balance_error),
+                ("steps_per_contact", s.steps_per_contact),
+            ]);
+            if s.period_mu_force.iter().any(|m| !m.is_finite()) {
+                values.push(("period_mu_force", f64::NAN));
+            }
+        }
+        if let Some(s) = &self.steady_state {
+            values.extend([
+                ("mu_force", s.mu_force),
+                ("mu_energy", s.mu_energy),
+                ("closure_error", s.closure_error),
+            ]);
+        }
+        values
+            .into_iter()
+            .filter(|(_, v)| !v.is_finite())
+            .map(|(k, _)| k)
+            .collect()
+    }
+}
+
 /// One line for each adapter of the run.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ModelDescription {

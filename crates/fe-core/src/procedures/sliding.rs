@@ -151,6 +151,9 @@ pub trait SlideMonitor {
     fn boundary(&mut self, steps: usize) -> Boundary;
     /// Keeps `checkpoint` (writes it); an error stops the slide.
     fn checkpoint(&mut self, checkpoint: &SlideCheckpoint) -> Result<(), FeError>;
+    /// The slide cannot go on: `report` is its record up to the last converged step (kept
+    /// so that a failure loses nothing that was computed).
+    fn failed(&mut self, _report: &SlidingReport) {}
 }
 
 /// The monitor of a slide that runs to its end.
@@ -228,7 +231,10 @@ pub fn slide_monitored(
         } else {
             run.increment.current
         };
-        run.step(ds, acc_distance)?;
+        if let Err(e) = run.step(ds, acc_distance) {
+            monitor.failed(&run.report);
+            return Err(e);
+        }
         if accelerating && run.slid >= acc_distance - 1e-12 {
             run.report.steady_start = run.report.history.samples.len() - 1;
             run.steady_slid = run.slid;
@@ -420,6 +426,7 @@ impl<'m, 'o> Sliding<'m, 'o> {
     /// One converged slide step of (at first) `ds` µm, cut back until it converges.
     fn step(&mut self, mut ds: f64, acc_distance: f64) -> Result<(), FeError> {
         let mut attempts = 0;
+        let mut residuals = Vec::new();
         // Stages the step's predictor residual is relaxed in (see `solve_in_stages`).
         let mut stages = 1;
         loop {
@@ -468,13 +475,20 @@ impl<'m, 'o> Sliding<'m, 'o> {
                     if let FeError::NotConverged { iterations, .. } = e {
                         self.report.failed_newton_iterations += iterations;
                     }
+                    residuals.push(match e {
+                        FeError::NotConverged { residual_norm, .. } => residual_norm,
+                        _ => f64::NAN,
+                    });
                     attempts += 1;
                     self.report.cutbacks += 1;
                     if attempts > 9 {
-                        return Err(FeError::StepFailed {
-                            procedure: "sliding".into(),
-                            load_factor: self.slid / self.period,
+                        return Err(FeError::SlideFailed {
+                            time_s: self.time,
+                            slid_um: self.slid,
+                            step: self.report.steps + 1,
+                            periods: ((self.slid - self.steady_slid) / self.period).max(0.0),
                             cutbacks: self.report.cutbacks,
+                            residuals,
                             last_error: e.to_string(),
                         });
                     }

@@ -1,0 +1,256 @@
+//! `fe_core::sliding::slide_monitored` as a library: a slide stopped at a step boundary and
+//! resumed from its `SlideCheckpoint` ends in the uninterrupted slide's state and record, bit
+//! for bit; a slide whose linear solver fails for good reports where (time, slide, step,
+//! each attempt's residual) and hands its monitor the record up to the last converged step.
+
+use contact::Penalty;
+use fe_core::dofs::TopCondition;
+use fe_core::element::Volumetric;
+use fe_core::indentation::{indent, IndentationSettings};
+use fe_core::linear_solver::SolveStats;
+use fe_core::mesh::{CellMesh, MeshSettings};
+use fe_core::model::{CellModel, CellParts};
+use fe_core::sliding::{
+    slide_monitored, Boundary, SlideBegin, SlideCheckpoint, SlideEnd, SlideMonitor, SlidingReport, SlidingSettings,
+    SlidingStart, Unmonitored,
+};
+use fe_core::solvers::FaerLdlt;
+use fe_core::sparse::CscMatrix;
+use fe_core::{CellState, Constitutive, FeError, LinearSolver, SolverError};
+use material::prony::{PronySeries, PronyTerm};
+use postproc::friction::ForceEstimator;
+
+/// A viscoelastic cell (λ = 20 µm, 20 µm high, two Prony terms) indented to 0.5 MPa on a
+/// sine of amplitude 0.5 µm.
+fn indented() -> (CellModel, CellState) {
+    let terms = [
+        PronyTerm {
+            fraction: 0.6,
+            tau_s: 1e-3,
+        },
+        PronyTerm {
+            fraction: 0.2,
+            tau_s: 1e-1,
+        },
+    ];
+    let law = material::Viscoelastic::new(
+        material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
+        PronySeries::new(&terms).unwrap(),
+        None,
+        25.0,
+    )
+    .unwrap();
+    let lambda = 20.0;
+    let mesh = CellMesh::build(&MeshSettings::new(lambda, 20.0, 0.5)).unwrap();
+    let stiffness = contact::default_stiffness(10.0, law.plane_strain_modulus(), 0.5);
+    let parts = CellParts {
+        mesh,
+        law: Box::new(law),
+        contact: Some(Box::new(Penalty::new(stiffness).unwrap())),
+        surface: Box::new(surface::Sine::new(lambda, 0.5).unwrap()),
+        volumetric: Volumetric::MeanDilatation,
+        top: TopCondition::SharedVertical,
+    };
+    let mut model = CellModel::new(parts).unwrap();
+    let (state, _) = indent(
+        &mut model,
+        &mut FaerLdlt::default(),
+        0.5,
+        &IndentationSettings::default(),
+    )
+    .unwrap();
+    (model, state)
+}
+
+fn settings() -> SlidingSettings {
+    SlidingSettings {
+        speed: 1e4,
+        acceleration_time: 1e-3,
+        slide_increment: 0.5,
+        max_periods: 2,
+        min_periods: 2,
+        steady_tolerance: 1e-3,
+        relative_tolerance: 1e-8,
+        newton: Default::default(),
+    }
+}
+
+fn observe(_: &CellModel, _: &CellState) -> (f64, f64) {
+    (0.0, 0.0)
+}
+
+/// Stops at step `at`, keeping the checkpoint; records what `failed` was given.
+struct StopAt {
+    at: usize,
+    kept: Option<SlideCheckpoint>,
+    failed: Option<SlidingReport>,
+}
+
+impl SlideMonitor for StopAt {
+    fn boundary(&mut self, steps: usize) -> Boundary {
+        if steps == self.at {
+            Boundary::Stop
+        } else {
+            Boundary::Continue
+        }
+    }
+    fn checkpoint(&mut self, c: &SlideCheckpoint) -> Result<(), FeError> {
+        self.kept = Some(c.clone());
+        Ok(())
+    }
+    fn failed(&mut self, report: &SlidingReport) {
+        self.failed = Some(report.clone());
+    }
+}
+
+fn start(state: CellState) -> SlideBegin {
+    SlideBegin::Start(state, SlidingStart::default())
+}
+
+fn whole_slide() -> (CellState, SlidingReport) {
+    let (mut model, state) = indented();
+    let end = slide_monitored(
+        &mut model,
+        &mut FaerLdlt::default(),
+        start(state),
+        &settings(),
+        &observe,
+        &ForceEstimator,
+        &mut Unmonitored,
+    )
+    .unwrap();
+    let SlideEnd::Finished(state, report) = end else {
+        panic!("an unmonitored slide runs to its end")
+    };
+    (state, report)
+}
+
+#[test]
+fn a_resumed_slide_ends_where_the_whole_one_does() {
+    let (whole_state, whole) = whole_slide();
+    assert!(whole.steps > 40, "{} steps", whole.steps);
+    // Stop at step 17 (inside the constant-speed periods), then resume on a fresh model, as
+    // a resumed run rebuilds it from the scene.
+    let (mut model, state) = indented();
+    let mut monitor = StopAt {
+        at: 17,
+        kept: None,
+        failed: None,
+    };
+    let s = settings();
+    let end = slide_monitored(
+        &mut model,
+        &mut FaerLdlt::default(),
+        start(state),
+        &s,
+        &observe,
+        &ForceEstimator,
+        &mut monitor,
+    )
+    .unwrap();
+    let SlideEnd::Stopped(stopped) = end else {
+        panic!("the monitor stopped it")
+    };
+    assert_eq!(Some(&stopped), monitor.kept.as_ref());
+    assert_eq!(stopped.report.steps, 17);
+    assert!((stopped.slid_um() - whole.history.samples[17].slide_um).abs() < 1e-12);
+    let (mut fresh, _) = indented();
+    let end = slide_monitored(
+        &mut fresh,
+        &mut FaerLdlt::default(),
+        SlideBegin::Resume(Box::new(stopped)),
+        &s,
+        &observe,
+        &ForceEstimator,
+        &mut Unmonitored,
+    )
+    .unwrap();
+    let SlideEnd::Finished(state, report) = end else {
+        panic!("runs to its end")
+    };
+    let untimed = |mut r: SlidingReport| {
+        r.factorisation_seconds = 0.0;
+        r.solve_seconds = 0.0;
+        r
+    };
+    assert_eq!(
+        untimed(report),
+        untimed(whole),
+        "the record, bit for bit (timings aside)"
+    );
+    assert_eq!(state, whole_state, "the state, bit for bit");
+}
+
+/// FaerLdlt that refuses every factorisation after the first `allowed`.
+struct Failing {
+    inner: FaerLdlt,
+    allowed: usize,
+}
+
+impl LinearSolver for Failing {
+    fn name(&self) -> &str {
+        "failing"
+    }
+    fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
+        if self.allowed == 0 {
+            return Err(SolverError::Factorisation {
+                solver: "failing".into(),
+                reason: "a test double".into(),
+            });
+        }
+        self.allowed -= 1;
+        self.inner.factorize(a)
+    }
+    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolverError> {
+        self.inner.solve(b, x)
+    }
+}
+
+#[test]
+fn a_failed_slide_says_where_and_keeps_its_record() {
+    let (_, whole) = whole_slide();
+    let (mut model, state) = indented();
+    let mut solver = Failing {
+        inner: FaerLdlt::default(),
+        allowed: 40,
+    };
+    let mut monitor = StopAt {
+        at: usize::MAX,
+        kept: None,
+        failed: None,
+    };
+    let err = slide_monitored(
+        &mut model,
+        &mut solver,
+        start(state),
+        &settings(),
+        &observe,
+        &ForceEstimator,
+        &mut monitor,
+    )
+    .unwrap_err();
+    let FeError::SlideFailed {
+        step,
+        slid_um,
+        residuals,
+        ..
+    } = &err
+    else {
+        panic!("{err}")
+    };
+    let kept = monitor.failed.expect("the monitor got the record");
+    assert_eq!(*step, kept.steps + 1);
+    assert!(kept.steps > 0, "some steps converged before the solver failed");
+    assert_eq!(residuals.len(), 10, "one per attempt: {err}");
+    assert!((slid_um - kept.history.samples.last().unwrap().slide_um).abs() < 1e-12);
+    // What was computed is what the whole slide computed up to there.
+    assert_eq!(
+        kept.history.samples[..],
+        whole.history.samples[..kept.history.samples.len()]
+    );
+    let message = err.to_string();
+    assert!(
+        message.contains(&format!("(step {step}")) && message.contains("a test double"),
+        "{message}"
+    );
+}
