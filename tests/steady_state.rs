@@ -194,7 +194,14 @@ fn a_coulomb_interface_slips_everywhere_and_adds_its_share() {
 #[test]
 fn what_the_steady_state_cannot_do_is_refused_by_name() {
     let spectral = Scene::load(&root().join(ONE_TERM), &["estimator=Spectral(points: 1024)".into()]);
-    let spectral = spectral.and_then(|s| hysfric::dispatch::run_scene(s, &std::env::temp_dir(), false).map(|_| ()));
+    let spectral = spectral.and_then(|s| {
+        hysfric::dispatch::run_scene(
+            s,
+            &std::env::temp_dir().join("hysfric-steady-refusal"),
+            hysfric::dispatch::Resume::No,
+        )
+        .map(|_| ())
+    });
     let msg = spectral
         .expect_err("the procedure key with the spectral estimator")
         .to_string();

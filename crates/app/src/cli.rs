@@ -118,6 +118,10 @@ pub struct RunArgs {
     /// same scene and --set as the first run: a checkpoint of another scene is refused.
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
+    /// Continue from OUT/checkpoint.bin when it is a checkpoint of this very scene, else start
+    /// afresh (what sweep and SLURM tasks do).
+    #[arg(long, conflicts_with = "resume")]
+    pub resume_if_found: bool,
     /// Override a scene key with a RON value, e.g. --set loading.pressure_mpa=0.3
     /// or --set 'surface=Sine(wavelength_um: 100.0, amplitude_um: 0.5)'. Repeatable.
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]

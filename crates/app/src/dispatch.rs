@@ -30,20 +30,42 @@ pub enum Outcome {
 /// runs the very same computation. A transient run keeps `dir/checkpoint.bin` while it
 /// slides (every `output.checkpoint_every` steps and on an interrupt, which ends in
 /// [`AppError::Interrupted`]); with `resume` it continues from that checkpoint, which must be
-/// of this scene. A run that fails, a panic included (a bug, and its message says so),
-/// records its error in a `summary.json` with `complete: false` before the error is
-/// returned.
-pub fn run_scene(scene: Scene, dir: &Path, resume: bool) -> Result<Outcome, AppError> {
+/// of this scene ([`Resume`]). A run that fails, a panic included (a bug, and its message
+/// says so), records its error in a `summary.json` with `complete: false` before the error is
+/// returned; so does a scene that cannot be resolved or a checkpoint that cannot be read.
+pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, AppError> {
     let scene = scene.resolved()?;
     let hash = scene.hash()?;
+    let checkpoint = match resume {
+        Resume::No => Ok(None),
+        Resume::Required => RunCheckpoint::read(dir, &hash).map(Some),
+        Resume::IfFound if crate::checkpoint::matches(dir, &hash) => {
+            RunCheckpoint::read(dir, &hash).map(Some).or_else(|e| {
+                tracing::warn!("{e}; starting afresh");
+                Ok(None)
+            })
+        }
+        Resume::IfFound => {
+            if crate::checkpoint::path(dir).exists() {
+                tracing::warn!(
+                    "{} is not a checkpoint of this scene; starting afresh (it will be overwritten)",
+                    crate::checkpoint::path(dir).display()
+                );
+            }
+            Ok(None)
+        }
+    };
+    let resume = match checkpoint {
+        Ok(c) => c,
+        Err(e) => {
+            record_failure(dir, &hash, &scene, &e);
+            return Err(e);
+        }
+    };
     let keep = Checkpointing {
         dir: dir.to_path_buf(),
         every: scene.output.checkpoint_every,
-        resume: if resume {
-            Some(RunCheckpoint::read(dir, &hash)?)
-        } else {
-            None
-        },
+        resume,
         scene_hash: hash.clone(),
     };
     let outcome = match catch_unwind(AssertUnwindSafe(|| run_resolved(&scene, keep, dir))) {
@@ -53,14 +75,29 @@ pub fn run_scene(scene: Scene, dir: &Path, resume: bool) -> Result<Outcome, AppE
     match &outcome {
         // An interrupted run is not a failure: its checkpoint says where it stands.
         Ok(_) | Err(AppError::Interrupted { .. }) => {}
-        Err(e) => {
-            let failed = Provenance::failed(&hash, &e.to_string());
-            if let Err(w) = write_summary::<()>(dir, &failed, None, &scene) {
-                tracing::warn!("could not record the failure in {}: {w}", dir.display());
-            }
-        }
+        Err(e) => record_failure(dir, &hash, &scene, e),
     }
     outcome
+}
+
+/// Whether and how a run continues from `DIR/checkpoint.bin`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resume {
+    /// Start afresh (a checkpoint there is overwritten).
+    No,
+    /// Continue from it; it must be a readable checkpoint of this scene.
+    Required,
+    /// Continue from it when it is a readable checkpoint of this scene, else start afresh
+    /// (sweep and SLURM tasks: a stale checkpoint must not block a task for good).
+    IfFound,
+}
+
+/// Writes the `complete: false` summary of a run of `scene` that stopped with `e`.
+fn record_failure(dir: &Path, hash: &str, scene: &Scene, e: &AppError) {
+    let failed = Provenance::failed(hash, &e.to_string());
+    if let Err(w) = write_summary::<()>(dir, &failed, None, scene) {
+        tracing::warn!("could not record the failure in {}: {w}", dir.display());
+    }
 }
 
 /// Whether `dir` already holds a complete run of the scene with hash `hash`.
@@ -79,6 +116,11 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
     refuse_non_finite(&result)?;
     write_run(dir, &result)?;
     write_summary(dir, &done, Some(&result.summary), scene)?;
+    // Only now is the checkpoint not needed: the results are written.
+    let file = crate::checkpoint::path(dir);
+    if file.exists() {
+        std::fs::remove_file(&file).map_err(|source| AppError::Io { path: file, source })?;
+    }
     Ok(Outcome::FiniteElement(Box::new(result)))
 }
 
@@ -257,7 +299,7 @@ mod tests {
         ])
         .unwrap();
         let hash = scene.hash().unwrap();
-        let err = run_scene(scene, dir.path(), false).unwrap_err();
+        let err = run_scene(scene, dir.path(), Resume::No).unwrap_err();
         let p = Provenance::read(dir.path()).unwrap();
         assert_eq!(p, Provenance::failed(&hash, &err.to_string()));
         assert!(!is_done(dir.path(), &hash));

@@ -10,10 +10,9 @@
 //! function of what is hashed.
 //!
 //! The hash is SHA-256 over the canonical (compact) RON of the resolved scene without its
-//! output settings (`output.checkpoint_every` changes what is kept, not what is computed), followed by
-//! the bytes of any measured profile file, so editing a material file or a profile changes
-//! it while moving the scene file does not. A scene carries no output settings, so none
-//! enter it.
+//! output settings (`output.checkpoint_every` changes what is kept, not what is computed)
+//! and without a measured profile's path, followed by the profile's bytes: editing a material
+//! file or a profile changes it, moving the scene or the profile does not.
 
 use std::path::{Path, PathBuf};
 
@@ -50,13 +49,7 @@ impl Scene {
     /// The canonical text of the resolved scene: compact RON, every key written, the output
     /// settings left out (at their defaults).
     pub fn canonical_ron(&self) -> Result<String, AppError> {
-        let computation = Scene {
-            output: crate::scene::OutputSettings::default(),
-            ..self.resolved()?
-        };
-        material::spec::ron_options()
-            .to_string(&computation)
-            .map_err(|e| AppError::Invalid(format!("cannot write the scene as RON: {e}")))
+        canonical(self.resolved()?)
     }
 
     /// The resolved-scene hash, 64 hex digits (SHA-256 of [`Scene::canonical_ron`] and of
@@ -64,7 +57,12 @@ impl Scene {
     pub fn hash(&self) -> Result<String, AppError> {
         let resolved = self.resolved()?;
         let mut hasher = Sha256::new();
-        hasher.update(resolved.canonical_ron()?.as_bytes());
+        // A profile counts by its content, not by where it lies.
+        let mut located = resolved.clone();
+        if let SurfaceSpec::Measured { path, .. } = &mut located.surface {
+            *path = PathBuf::new();
+        }
+        hasher.update(canonical(located)?.as_bytes());
         if let SurfaceSpec::Measured { path, .. } = &resolved.surface {
             let text = fe_core::input_file::read_text(path).map_err(|source| AppError::Io {
                 path: path.clone(),
@@ -75,6 +73,17 @@ impl Scene {
         }
         Ok(hasher.finalize().iter().map(|b| format!("{b:02x}")).collect())
     }
+}
+
+/// Compact RON of `scene` as it is (already resolved), its output settings at their defaults.
+fn canonical(scene: Scene) -> Result<String, AppError> {
+    let computation = Scene {
+        output: crate::scene::OutputSettings::default(),
+        ..scene
+    };
+    material::spec::ron_options()
+        .to_string(&computation)
+        .map_err(|e| AppError::Invalid(format!("cannot write the scene as RON: {e}")))
 }
 
 /// `path` taken from `base` when relative, made absolute against the working directory.
@@ -151,6 +160,12 @@ mod tests {
         let a = scene.hash().unwrap();
         write(2.0);
         assert_ne!(scene.hash().unwrap(), a);
+        // The same bytes elsewhere are the same computation.
+        let moved = tempfile::tempdir().unwrap();
+        std::fs::copy(&profile, moved.path().join("p.csv")).unwrap();
+        let mut there = scene.clone();
+        there.base_dir = Some(moved.path().to_path_buf());
+        assert_eq!(there.hash().unwrap(), scene.hash().unwrap());
         let r = scene.resolved().unwrap();
         assert!(matches!(&r.surface, SurfaceSpec::Measured { path, .. } if path.is_absolute()));
     }

@@ -7,8 +7,7 @@ use fe_core::indentation::{indent, IndentationReport};
 use fe_core::mesh::CellMesh;
 use fe_core::model::CellModel;
 use fe_core::sliding::{
-    slide_monitored, Boundary, SlideBegin, SlideCheckpoint, SlideEnd, SlideMonitor, SlidingReport, SlidingSettings,
-    Unmonitored,
+    slide_monitored, SlideBegin, SlideEnd, SlideMonitor, SlidingReport, SlidingSettings, Unmonitored,
 };
 use fe_core::LinearSolver;
 use fe_core::SlidingHistory;
@@ -18,7 +17,8 @@ use postproc::contact_patch::{summarize, ContactSummary};
 use postproc::friction::{period_mean, EnergyEstimator, ForceEstimator};
 use surface::SurfaceSpec;
 
-use crate::checkpoint::RunCheckpoint;
+pub use crate::checkpoint::Checkpointing;
+use crate::checkpoint::Keeper;
 use crate::error::AppError;
 use crate::output::{
     ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
@@ -29,64 +29,6 @@ use crate::wiring;
 pub(crate) mod face;
 mod stability;
 mod steady;
-
-/// How a transient run keeps checkpoints ([`crate::checkpoint`]) and whether it resumes one.
-#[derive(Debug, Clone)]
-pub struct Checkpointing {
-    /// The run directory (`checkpoint.bin` goes there).
-    pub dir: std::path::PathBuf,
-    /// A checkpoint every this many sliding steps (0: only when interrupted).
-    pub every: usize,
-    /// The resolved-scene hash the checkpoints carry.
-    pub scene_hash: String,
-    /// The checkpoint to resume.
-    pub resume: Option<RunCheckpoint>,
-}
-
-/// Writes the checkpoints of a slide: periodic ones, and one on an interrupt, after which the
-/// slide stops.
-struct Keeper<'a> {
-    keep: &'a Checkpointing,
-    indentation: &'a IndentationReport,
-    started: Instant,
-    prior_s: f64,
-    /// The record up to the last converged step of a slide that failed.
-    partial: Option<SlidingReport>,
-}
-
-impl SlideMonitor for Keeper<'_> {
-    fn boundary(&mut self, steps: usize) -> Boundary {
-        if crate::interrupt::requested() {
-            Boundary::Stop
-        } else if self.keep.every > 0 && steps.is_multiple_of(self.keep.every) {
-            Boundary::Checkpoint
-        } else {
-            Boundary::Continue
-        }
-    }
-
-    fn checkpoint(&mut self, slide: &SlideCheckpoint) -> Result<(), fe_core::FeError> {
-        let c = RunCheckpoint {
-            scene_hash: self.keep.scene_hash.clone(),
-            hysfric_version: crate::output::HYSFRIC_VERSION.into(),
-            elapsed_s: self.prior_s + self.started.elapsed().as_secs_f64(),
-            indentation: self.indentation.clone(),
-            slide: slide.clone(),
-        };
-        c.write(&self.keep.dir)
-            .map_err(|e| fe_core::FeError::Invalid(format!("checkpoint: {e}")))?;
-        tracing::info!(
-            steps = slide.report.steps,
-            slid_um = slide.slid_um(),
-            "checkpoint written"
-        );
-        Ok(())
-    }
-
-    fn failed(&mut self, report: &SlidingReport) {
-        self.partial = Some(report.clone());
-    }
-}
 
 /// A scene made ready to run.
 pub struct Simulation {
@@ -346,7 +288,7 @@ impl Simulation {
 
     /// Acceleration and steady sliding from `begin`, checkpointed as `keep` says; a run
     /// interrupted at a step boundary ends in [`AppError::Interrupted`] after its checkpoint
-    /// is written, and a finished one removes its checkpoint.
+    /// is written (the caller removes the checkpoint once the results are written).
     fn slide(
         &mut self,
         begin: SlideBegin,
@@ -363,28 +305,19 @@ impl Simulation {
             );
             (c.contact_fraction, c.penetration_um)
         };
-        let Some(keep) = keep else {
-            let mut monitor = Unmonitored;
-            return match slide_monitored(
-                &mut self.model,
-                self.solver.as_mut(),
-                begin,
-                s,
-                &observe,
-                &ForceEstimator,
-                &mut monitor,
-            )? {
-                SlideEnd::Finished(state, report) => Ok((state, report)),
-                SlideEnd::Stopped(_) => Err(AppError::Invalid("an unmonitored slide stopped".into())),
-            };
-        };
-        let _sliding = crate::interrupt::Sliding::begin();
-        let mut keeper = Keeper {
+        let _sliding = keep.is_some().then(crate::interrupt::Sliding::begin);
+        let mut unmonitored = Unmonitored;
+        let mut keeper = keep.map(|keep| Keeper {
             keep,
             indentation: ind,
             started: self.start,
             prior_s: self.prior_s,
+            stopping: false,
             partial: None,
+        });
+        let monitor: &mut dyn SlideMonitor = match keeper.as_mut() {
+            Some(k) => k,
+            None => &mut unmonitored,
         };
         let end = slide_monitored(
             &mut self.model,
@@ -393,38 +326,29 @@ impl Simulation {
             s,
             &observe,
             &ForceEstimator,
-            &mut keeper,
+            monitor,
         );
-        let end = match end {
-            Ok(end) => end,
+        match end {
+            Ok(SlideEnd::Finished(state, report)) => Ok((state, report)),
+            Ok(SlideEnd::Stopped(c)) => Err(AppError::Interrupted {
+                dir: keep.map_or_else(Default::default, |k| k.dir.clone()),
+                steps: c.report.steps,
+                slid_um: c.slid_um(),
+            }),
             Err(e) => {
                 // Keep what was computed: the history up to the last converged step.
-                if let Some(report) = keeper.partial.take() {
-                    match crate::output::write_history(&keep.dir, &report.history) {
+                if let Some((k, report)) = keeper.and_then(|k| k.partial.map(|r| (k.keep, r))) {
+                    match crate::output::write_history(&k.dir, &report.history) {
                         Ok(()) => tracing::warn!(
                             "the slide failed after {} steps; their history is in {}/history.csv",
                             report.steps,
-                            keep.dir.display()
+                            k.dir.display()
                         ),
                         Err(w) => tracing::warn!("could not keep the partial history: {w}"),
                     }
                 }
-                return Err(e.into());
+                Err(e.into())
             }
-        };
-        match end {
-            SlideEnd::Finished(state, report) => {
-                let file = crate::checkpoint::path(&keep.dir);
-                if file.exists() {
-                    std::fs::remove_file(&file).map_err(|source| AppError::Io { path: file, source })?;
-                }
-                Ok((state, report))
-            }
-            SlideEnd::Stopped(c) => Err(AppError::Interrupted {
-                dir: keep.dir.clone(),
-                steps: c.report.steps,
-                slid_um: c.slid_um(),
-            }),
         }
     }
 

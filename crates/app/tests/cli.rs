@@ -429,13 +429,16 @@ fn sweep_runs_scenes_resumably_and_tabulates() {
     let o = hysfric(&["sweep", "scenes", "--out", "sw"], dir.path());
     let said = String::from_utf8_lossy(&o.stdout);
     assert!(
-        said.contains("0 ran, 2 already done, 2 failed before and left so"),
+        said.contains("0 ran, 2 already done, 1 do not resolve, 1 failed before and left so"),
         "{said}"
     );
     // ...which --retry-failed reruns, alone (bad cannot run until it is fixed).
     let o = hysfric(&["sweep", "scenes", "--out", "sw", "--retry-failed"], dir.path());
     let said = String::from_utf8_lossy(&o.stdout);
-    assert!(said.contains("1 ran, 2 already done, 1 failed before"), "{said}");
+    assert!(
+        said.contains("1 ran, 2 already done, 1 do not resolve, 0 failed before"),
+        "{said}"
+    );
     assert_eq!(std::fs::metadata(&a).unwrap().modified().unwrap(), stamp);
     // Another --set is another scene: its summaries are not reused.
     let o = hysfric(
@@ -508,7 +511,8 @@ fn sweep_writes_a_slurm_job_array() {
         script.contains("#SBATCH --array=0-1%1\n#SBATCH --cpus-per-task=1"),
         "{script}"
     );
-    assert!(script.contains("--skip-done"), "{script}");
+    assert!(script.contains("--skip-done --resume-if-found"), "{script}");
+    assert!(script.contains("#SBATCH --signal=B:TERM@120"), "{script}");
     let check = Command::new("bash")
         .arg("-n")
         .arg(dir.path().join("st/sweep.sbatch"))

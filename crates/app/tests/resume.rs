@@ -121,6 +121,22 @@ fn interrupted_runs_resume_to_the_same_result() {
     assert_eq!(o.status.code(), Some(2));
     let said = String::from_utf8_lossy(&o.stderr);
     assert!(said.contains("checkpoint of another scene"), "{said}");
+    // A task that finds another scene's checkpoint (--resume-if-found) starts afresh, runs
+    // to its end and replaces it, instead of being blocked by it.
+    let o = hysfric(
+        &[
+            "run",
+            "--out",
+            "other",
+            "--resume-if-found",
+            "--set",
+            "loading.pressure_mpa=0.9",
+        ],
+        dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a checkpoint of this scene; starting afresh"));
+    assert!(!dir.join("other/checkpoint.bin").exists());
     let o = hysfric(&["run", "--resume", "whole"], dir);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("checkpoint.bin"));

@@ -34,11 +34,19 @@ pub struct CellState {
     pub(crate) history_slot: usize,
     /// History of the committed configuration, `history_slot` values per element.
     pub(crate) history_committed: Vec<f64>,
-    /// History written by the last evaluation (the trial of the current step).
+    /// History written by the last evaluation (the trial of the current step). At a step
+    /// boundary it equals the committed history and every evaluation rewrites it, so a
+    /// checkpoint leaves it out ([`CellState::restore_trial`] rebuilds it).
+    #[serde(skip)]
     pub(crate) history_trial: Vec<f64>,
 }
 
 impl CellState {
+    /// Rebuilds the trial history from the committed one (after a checkpoint is read).
+    pub(crate) fn restore_trial(&mut self) {
+        self.history_trial.clone_from(&self.history_committed);
+    }
+
     /// Accepts the trial history of the last evaluation as converged.
     pub(crate) fn commit_history(&mut self) {
         self.history_committed.copy_from_slice(&self.history_trial);

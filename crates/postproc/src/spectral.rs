@@ -100,8 +100,6 @@ impl Default for SpectralSettings {
     }
 }
 
-/// Solves steady sliding at speed `speed` (µm/s) and mean pressure `mean_pressure` (MPa);
-/// `modulus(ω)` is the plane-strain complex modulus at angular frequency ω ≥ 0 (rad/s).
 /// Most grid points a spectral solve takes: 2²² (65 536 resolve the study's narrowest
 /// contacts; each point costs about 1 kB of FFT buffers and iterates).
 pub const MAX_POINTS: usize = 1 << 22;
@@ -122,6 +120,8 @@ impl SpectralSettings {
     }
 }
 
+/// Solves steady sliding at speed `speed` (µm/s) and mean pressure `mean_pressure` (MPa);
+/// `modulus(ω)` is the plane-strain complex modulus at angular frequency ω ≥ 0 (rad/s).
 pub fn solve_spectral(
     surface: &dyn RoughSurface,
     modulus: &dyn Fn(f64) -> Complex<f64>,

@@ -32,9 +32,10 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
         });
     }
     println!(
-        "scenes    {} ran, {} already done, {} failed before and left so{}",
+        "scenes    {} ran, {} already done, {} do not resolve, {} failed before and left so{}",
         outcome.count(Action::Ran),
         outcome.count(Action::AlreadyDone),
+        outcome.count(Action::Unresolvable),
         outcome.count(Action::FailedBefore),
         if outcome.count(Action::FailedBefore) > 0 {
             " (rerun them with --retry-failed)"
@@ -118,12 +119,21 @@ fn collect_study(dir: &Path, resubmit: bool) -> Result<(), AppError> {
         println!("missing   {} {state}: {}", lost.len(), list(&lost));
     }
     if resubmit {
+        if queued.is_none() && dir.join(slurm::JOBS).exists() {
+            return Err(AppError::Failed(
+                "squeue did not answer, so tasks still running cannot be told from lost ones; nothing resubmitted \
+                 (run --resubmit where squeue works)"
+                    .into(),
+            ));
+        }
+        let running = |i: &usize| queued.as_ref().is_some_and(|q| q.contains(i));
         let mut again: Vec<usize> = lost.iter().map(|(i, _)| *i).collect();
-        // Failed tasks are rerun, except scenes that do not resolve: rerunning cannot help.
+        // Failed tasks are rerun, except scenes that do not resolve (rerunning cannot help)
+        // and tasks SLURM still runs (a retried one whose old summary says failed).
         again.extend(
             c.failed
                 .iter()
-                .filter(|(i, _, _)| manifest.tasks[*i].error.is_none())
+                .filter(|(i, _, _)| manifest.tasks[*i].error.is_none() && !running(i))
                 .map(|(i, _, _)| *i),
         );
         again.sort_unstable();
@@ -152,7 +162,7 @@ fn verdict(c: &Collection, hint: &str) -> Result<(), AppError> {
     let names = |v: Vec<&String>| v.into_iter().map(String::as_str).collect::<Vec<_>>().join(", ");
     let failed = names(c.failed.iter().map(|(_, n, _)| n).collect());
     let missing = names(c.missing.iter().map(|(_, n)| n).collect());
-    let total = c.table.lines().count().saturating_sub(2);
+    let total = c.tasks;
     let mut parts = Vec::new();
     if !c.failed.is_empty() {
         parts.push(format!("{} of {total} scenes failed ({failed})", c.failed.len()));

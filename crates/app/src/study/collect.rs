@@ -52,6 +52,8 @@ pub struct Collection {
     pub failed: Vec<(usize, String, String)>,
     /// Tasks without a result yet: index and name.
     pub missing: Vec<(usize, String)>,
+    /// Tasks in the study.
+    pub tasks: usize,
 }
 
 impl Collection {
@@ -86,8 +88,13 @@ pub fn collect(manifest: &Manifest, dir: &Path) -> Result<Collection, AppError> 
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .unwrap_or(serde_json::Value::Null);
         let cells = row(&summary);
-        let _ = writeln!(md, "| {} | {} | {status} |", task.name, cells.join(" | "));
-        let _ = writeln!(csv, "{},{},{status}", task.name, cells.join(","));
+        let _ = writeln!(
+            md,
+            "| {} | {} | {status} |",
+            task.name.replace('|', "/"),
+            cells.join(" | ")
+        );
+        let _ = writeln!(csv, "{},{},{status}", task.name.replace(',', ";"), cells.join(","));
     }
     write_atomic(&dir.join("table.md"), &md)?;
     write_atomic(&dir.join("table.csv"), &csv)?;
@@ -95,6 +102,7 @@ pub fn collect(manifest: &Manifest, dir: &Path) -> Result<Collection, AppError> 
         table: md,
         failed,
         missing,
+        tasks: manifest.tasks.len(),
     })
 }
 

@@ -58,6 +58,9 @@ pub enum Action {
     FailedBefore,
     /// It was not started, or stopped at a checkpoint, because the sweep was interrupted.
     Interrupted,
+    /// Its scene does not resolve (a syntax error, a missing file): nothing to run until it
+    /// is fixed.
+    Unresolvable,
 }
 
 /// What a sweep did: the collected study and each task's action.
@@ -102,8 +105,9 @@ pub fn sweep(
             .par_iter()
             .map(|task| {
                 let action = match task_state(out, task) {
+                    _ if task.error.is_some() => Action::Unresolvable,
                     TaskState::Done => Action::AlreadyDone,
-                    TaskState::Failed(_) if task.error.is_some() || !retry_failed => Action::FailedBefore,
+                    TaskState::Failed(_) if !retry_failed => Action::FailedBefore,
                     _ if crate::interrupt::requested() => Action::Interrupted,
                     _ => {
                         bar.set_message(format!("running {}", task.name));
@@ -142,7 +146,5 @@ pub fn run_task(dir: &Path, task: &Task) -> Result<(), AppError> {
         ))
     })?;
     let scene = Scene::load(&dir.join(file), &[])?;
-    let run_dir = dir.join(&task.name);
-    let resume = crate::checkpoint::path(&run_dir).exists();
-    run_scene(scene, &run_dir, resume).map(|_| ())
+    run_scene(scene, &dir.join(&task.name), crate::dispatch::Resume::IfFound).map(|_| ())
 }

@@ -11,6 +11,18 @@ use crate::error::AppError;
 use crate::output::{write_atomic, HYSFRIC_VERSION};
 use crate::scene::Scene;
 
+/// Names of the study directory's own entries, which no task directory may take.
+const RESERVED: [&str; 8] = [
+    "scenes",
+    "logs",
+    "manifest.json",
+    "table.md",
+    "table.csv",
+    "jobs.txt",
+    "sweep.sbatch",
+    "table.partial",
+];
+
 /// The manifest's format version; a manifest of another format is refused.
 pub const MANIFEST_FORMAT: u32 = 1;
 
@@ -70,7 +82,7 @@ impl Manifest {
             let stem = source
                 .file_stem()
                 .map_or("scene".into(), |s| s.to_string_lossy().to_string());
-            let name = if names.insert(stem.clone()) {
+            let name = if !RESERVED.contains(&stem.as_str()) && names.insert(stem.clone()) {
                 stem
             } else {
                 format!("{stem}-{index:04}")
@@ -131,6 +143,18 @@ impl Manifest {
                 path.display()
             ))
         })?;
+        for (position, t) in manifest.tasks.iter().enumerate() {
+            let single =
+                Path::new(&t.name).components().count() == 1 && !t.name.contains(['/', '\\']) && t.name != "..";
+            if t.index != position || !single {
+                return Err(AppError::Invalid(format!(
+                    "{}: task {position} ({:?}, index {}) is not a task of this layout; regenerate the study",
+                    path.display(),
+                    t.name,
+                    t.index
+                )));
+            }
+        }
         if manifest.format != MANIFEST_FORMAT {
             return Err(AppError::Invalid(format!(
                 "{}: manifest format {} (this hysfric reads format {MANIFEST_FORMAT}); regenerate the study",

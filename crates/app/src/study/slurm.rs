@@ -92,7 +92,7 @@ fn is_slurm_time(t: &str) -> bool {
 }
 
 /// `s` as one single-quoted shell word.
-fn sh_quote(s: &str) -> String {
+pub(crate) fn sh_quote(s: &str) -> String {
     format!("'{}'", s.replace('\'', r"'\''"))
 }
 
@@ -121,6 +121,9 @@ pub fn script(manifest: &Manifest, dir: &Path, options: &SlurmOptions) -> Result
     let _ = writeln!(s, "#SBATCH --array=0-{}{limit}", n.saturating_sub(1));
     let _ = writeln!(s, "#SBATCH --cpus-per-task={}", options.cpus_per_task);
     let _ = writeln!(s, "#SBATCH --output={dir_text}/logs/%A_%a.out");
+    // SIGTERM to the task 120 s before its time limit: time to finish the step and write the
+    // checkpoint that a resubmission continues from.
+    let _ = writeln!(s, "#SBATCH --signal=B:TERM@120");
     for (key, value) in [
         ("partition", &options.partition),
         ("time", &options.time),
@@ -142,11 +145,9 @@ pub fn script(manifest: &Manifest, dir: &Path, options: &SlurmOptions) -> Result
          names=({})\n\
          index=\"${{SLURM_ARRAY_TASK_ID:?this script runs as a SLURM array task (sbatch)}}\"\n\
          scene=\"$dir/scenes/$(printf '%04d' \"$index\").ron\"\n\
-         out=\"$dir/${{names[$index]}}\"\n\
-         # A task stopped by its time limit (SIGTERM) left a checkpoint: continue from it.\n\
-         if [ -f \"$out/checkpoint.bin\" ]; then where=(--resume \"$out\"); else where=(--out \"$out\"); fi\n\
-         # -v: the log shows the progress (periods, µ, checkpoints).\n\
-         exec \"$hysfric\" -v run \"$scene\" \"${{where[@]}}\" --skip-done\n",
+         # -v: the log shows the progress (periods, µ, checkpoints). A task stopped by its time\n\
+         # limit (SIGTERM, 120 s ahead) left a checkpoint of its scene: --resume-if-found continues it.\n\
+         exec \"$hysfric\" -v run \"$scene\" --out \"$dir/${{names[$index]}}\" --skip-done --resume-if-found\n",
         sh_quote(dir_text),
         sh_quote(&hysfric),
         names.join(" ")
@@ -190,6 +191,11 @@ pub fn generate(
     std::fs::create_dir_all(&logs).map_err(|source| AppError::Io { path: logs, source })?;
     let path = dir.join(SCRIPT);
     write_atomic(&path, &script(&manifest, &dir, options)?)?;
+    // Jobs of an earlier study in DIR are not this one's: forget them.
+    let jobs = dir.join(JOBS);
+    if jobs.exists() {
+        std::fs::remove_file(&jobs).map_err(|source| AppError::Io { path: jobs, source })?;
+    }
     Ok((manifest, path))
 }
 

@@ -335,14 +335,25 @@ impl<'m, 'o> Sliding<'m, 'o> {
         top: usize,
         observe: ContactObserver<'o>,
     ) -> Result<Self, FeError> {
-        if c.state.u.len() != model.size() {
+        let fresh = model.initial_state();
+        let shapes = [
+            ("unknowns", c.state.u.len(), fresh.u.len()),
+            (
+                "history values",
+                c.state.history_committed.len(),
+                fresh.history_committed.len(),
+            ),
+            ("face multipliers", c.state.multipliers.len(), fresh.multipliers.len()),
+            ("stick points", c.state.stick_points.len(), fresh.stick_points.len()),
+        ];
+        if let Some((what, have, want)) = shapes.into_iter().find(|(_, have, want)| have != want) {
             return Err(FeError::Invalid(format!(
-                "the checkpoint has {} unknowns, the model {}: it is of another mesh",
-                c.state.u.len(),
-                model.size()
+                "the checkpoint has {have} {what}, the model {want}: it is of another model"
             )));
         }
-        let mut run = Self::begin(model, solver, c.state, settings, top, observe)?;
+        let mut state = c.state;
+        state.restore_trial();
+        let mut run = Self::begin(model, solver, state, settings, top, observe)?;
         run.predictor = Predictor::remembering(run.model, run.model.size(), c.predictor);
         run.report = c.report;
         run.increment = c.increment;
@@ -486,7 +497,11 @@ impl<'m, 'o> Sliding<'m, 'o> {
                             time_s: self.time,
                             slid_um: self.slid,
                             step: self.report.steps + 1,
-                            periods: ((self.slid - self.steady_slid) / self.period).max(0.0),
+                            periods: if self.next_period_end.is_finite() {
+                                (self.slid - self.steady_slid) / self.period
+                            } else {
+                                0.0
+                            },
                             cutbacks: self.report.cutbacks,
                             residuals,
                             last_error: e.to_string(),
