@@ -21,8 +21,8 @@ use material::prony::{PronySeries, PronyTerm};
 use postproc::friction::ForceEstimator;
 
 /// A viscoelastic cell (λ = 20 µm, 20 µm high, two Prony terms) indented to 0.5 MPa on a
-/// sine of amplitude 0.5 µm.
-fn indented() -> (CellModel, CellState) {
+/// sine of amplitude 0.5 µm, with a Coulomb interface of friction `mu` (0: frictionless).
+fn indented(mu: f64) -> (CellModel, CellState) {
     let terms = [
         PronyTerm {
             fraction: 0.6,
@@ -46,7 +46,7 @@ fn indented() -> (CellModel, CellState) {
     let parts = CellParts {
         mesh,
         law: Box::new(law),
-        contact: Some(Box::new(Penalty::new(stiffness).unwrap())),
+        contact: Some(Box::new(Penalty::new(stiffness).unwrap().with_friction(mu).unwrap())),
         surface: Box::new(surface::Sine::new(lambda, 0.5).unwrap()),
         volumetric: Volumetric::MeanDilatation,
         top: TopCondition::SharedVertical,
@@ -107,11 +107,20 @@ fn start(state: CellState) -> SlideBegin {
     SlideBegin::Start(state, SlidingStart::default())
 }
 
-fn whole_slide() -> (CellState, SlidingReport) {
-    let (mut model, state) = indented();
+/// LDLᵀ, or LU for the non-symmetric tangent of a Coulomb interface.
+fn solver(mu: f64) -> Box<dyn LinearSolver> {
+    if mu > 0.0 {
+        Box::new(fe_core::solvers::FaerLu::default())
+    } else {
+        Box::new(FaerLdlt::default())
+    }
+}
+
+fn whole_slide(mu: f64) -> (CellState, SlidingReport) {
+    let (mut model, state) = indented(mu);
     let end = slide_monitored(
         &mut model,
-        &mut FaerLdlt::default(),
+        solver(mu).as_mut(),
         start(state),
         &settings(),
         &observe,
@@ -125,22 +134,31 @@ fn whole_slide() -> (CellState, SlidingReport) {
     (state, report)
 }
 
+/// Frictionless, and with a Coulomb interface of µ_i = 0.3 (stick points, LU); stopped in the
+/// constant-speed periods (step 17) and, for the frictionless cell, in the acceleration
+/// (step 3).
 #[test]
 fn a_resumed_slide_ends_where_the_whole_one_does() {
-    let (whole_state, whole) = whole_slide();
+    for (mu, at) in [(0.0, 17), (0.0, 3), (0.3, 17)] {
+        resumed_equals_whole(mu, at);
+    }
+}
+
+fn resumed_equals_whole(mu: f64, at: usize) {
+    let (whole_state, whole) = whole_slide(mu);
     assert!(whole.steps > 40, "{} steps", whole.steps);
     // Stop at step 17 (inside the constant-speed periods), then resume on a fresh model, as
     // a resumed run rebuilds it from the scene.
-    let (mut model, state) = indented();
+    let (mut model, state) = indented(mu);
     let mut monitor = StopAt {
-        at: 17,
+        at,
         kept: None,
         failed: None,
     };
     let s = settings();
     let end = slide_monitored(
         &mut model,
-        &mut FaerLdlt::default(),
+        solver(mu).as_mut(),
         start(state),
         &s,
         &observe,
@@ -152,12 +170,12 @@ fn a_resumed_slide_ends_where_the_whole_one_does() {
         panic!("the monitor stopped it")
     };
     assert_eq!(Some(&stopped), monitor.kept.as_ref());
-    assert_eq!(stopped.report.steps, 17);
-    assert!((stopped.slid_um() - whole.history.samples[17].slide_um).abs() < 1e-12);
-    let (mut fresh, _) = indented();
+    assert_eq!(stopped.report.steps, at);
+    assert!((stopped.slid_um() - whole.history.samples[at].slide_um).abs() < 1e-12);
+    let (mut fresh, _) = indented(mu);
     let end = slide_monitored(
         &mut fresh,
-        &mut FaerLdlt::default(),
+        solver(mu).as_mut(),
         SlideBegin::Resume(Box::new(stopped)),
         &s,
         &observe,
@@ -208,8 +226,8 @@ impl LinearSolver for Failing {
 
 #[test]
 fn a_failed_slide_says_where_and_keeps_its_record() {
-    let (_, whole) = whole_slide();
-    let (mut model, state) = indented();
+    let (_, whole) = whole_slide(0.0);
+    let (mut model, state) = indented(0.0);
     let mut solver = Failing {
         inner: FaerLdlt::default(),
         allowed: 40,
