@@ -62,6 +62,9 @@ pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, Ap
             return Err(e);
         }
     };
+    if resume.is_none() {
+        clear_outputs(dir)?;
+    }
     let keep = Checkpointing {
         dir: dir.to_path_buf(),
         every: scene.output.checkpoint_every,
@@ -78,6 +81,33 @@ pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, Ap
         Err(e) => record_failure(dir, &hash, &scene, e),
     }
     outcome
+}
+
+/// The files a run writes (a fresh run removes them first, so that no earlier run's file is
+/// left beside the new results; other files in the directory are not touched).
+pub const OUTPUTS: [&str; 5] = [
+    "summary.json",
+    "contact_pressure.csv",
+    "history.csv",
+    "deformed_profile.csv",
+    "checkpoint.bin",
+];
+
+fn clear_outputs(dir: &Path) -> Result<(), AppError> {
+    for name in OUTPUTS {
+        let file = dir.join(name);
+        if file.exists() {
+            if name == crate::checkpoint::FILE {
+                tracing::warn!(
+                    "starting afresh: {} of an interrupted run is removed (--resume {} would have continued it)",
+                    file.display(),
+                    dir.display()
+                );
+            }
+            std::fs::remove_file(&file).map_err(|source| AppError::Io { path: file, source })?;
+        }
+    }
+    Ok(())
 }
 
 /// Whether and how a run continues from `DIR/checkpoint.bin`.
@@ -187,10 +217,14 @@ impl Outcome {
             }
             Outcome::FiniteElement(result) => {
                 out.push_str(&human_summary(result));
+                let history = if result.history.samples.is_empty() {
+                    ""
+                } else {
+                    ", history.csv"
+                };
                 let _ = writeln!(
                     out,
-                    "written   {}/summary.json, {}/contact_pressure.csv",
-                    dir.display(),
+                    "written   {}/summary.json, contact_pressure.csv{history}",
                     dir.display()
                 );
             }

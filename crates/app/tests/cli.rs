@@ -481,6 +481,39 @@ fn run_skip_done_skips_only_the_same_scene() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("spectral  µ"));
 }
 
+/// A fresh run into a used directory leaves no file of the earlier run, and says what it wrote.
+#[test]
+fn a_fresh_run_leaves_no_stale_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(
+        &["run", "--out", "r", "--set", "estimator=Spectral(points: 512)"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("r/deformed_profile.csv").exists());
+    std::fs::write(dir.path().join("r/notes.txt"), "mine").unwrap();
+    let o = hysfric(
+        &[
+            "run",
+            "--out",
+            "r",
+            "--set",
+            "mesh.contact_size_um=1.0",
+            "--set",
+            "loading.speed_mm_s=0.0",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("/summary.json, contact_pressure.csv\n"), "{said}");
+    assert!(
+        !dir.path().join("r/deformed_profile.csv").exists(),
+        "the spectral run's profile is stale"
+    );
+    assert!(dir.path().join("r/notes.txt").exists(), "a user's file is left alone");
+}
+
 /// A SLURM study is written, not run, without --submit: the script passes `bash -n`, the
 /// collector finds every task missing, and options SLURM would refuse are refused here.
 #[test]

@@ -125,18 +125,33 @@ pub fn human_summary(result: &RunResult) -> String {
     out
 }
 
+/// The semi-analytical µ0 with what it is: the study's eq. 12 scaling µ_hysteresis ≈ k³ µ0,
+/// whose factor k³ is unknown and left out, so µ0 ranks temperatures and surfaces but is not
+/// a value to compare with µ_force.
+fn mu0_line(out: &mut String, mu0: f64) {
+    let _ = writeln!(
+        out,
+        "estimate  µ0 = π (E'/p̄) tan δ (h/λ)³ = {mu0:.5}: the study's semi-analytical scaling (µ ≈ k³ µ0, the \
+         factor k³ unknown); it ranks temperatures and surfaces, it is not a µ to compare with µ_force"
+    );
+}
+
 /// The friction, resolution, material and energy lines of a sliding run.
 fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
     let _ = writeln!(
         out,
-        "friction  µ_force {:.5}, µ_energy {:.5}, µ0 (semi-analytical) {:.5}; {} after {:.1} periods (per-period µ {:?})",
+        "friction  µ_force {:.5}, µ_energy {:.5}; {} after {:.1} periods (per-period µ {:?})",
         sl.mu_force,
         sl.mu_energy,
-        sl.mu_semi_analytical,
-        if sl.steady { "steady" } else { "NOT steady (max_periods reached)" },
+        if sl.steady {
+            "steady"
+        } else {
+            "NOT steady (max_periods reached)"
+        },
         sl.periods,
         sl.period_mu_force.iter().map(|m| format!("{m:.5}")).collect::<Vec<_>>()
     );
+    mu0_line(out, sl.mu_semi_analytical);
     let _ = writeln!(
         out,
         "accuracy  a contact is crossed in {:.1} slide steps{}",
@@ -179,9 +194,10 @@ fn material_line(out: &mut String, hz: f64, storage_mpa: f64, tan_delta: f64) {
 fn steady_lines(out: &mut String, st: &SteadySummary) {
     let _ = writeln!(
         out,
-        "friction  µ_force {:.5}, µ_energy {:.5}, µ0 (semi-analytical) {:.5}; steady state in the surface frame",
-        st.mu_force, st.mu_energy, st.mu_semi_analytical
+        "friction  µ_force {:.5}, µ_energy {:.5}; steady state in the surface frame",
+        st.mu_force, st.mu_energy
     );
+    mu0_line(out, st.mu_semi_analytical);
     let _ = writeln!(
         out,
         "accuracy  energy closure {:+.3} % (µ_energy against µ_force), {:.1} face elements across the narrowest \
