@@ -165,7 +165,6 @@ fn augmented_lagrange_converges_at_extreme_penalties() {
 /// the energy balance closes within 2 %.
 #[test]
 fn coulomb_interface_of_half_on_a_curved_surface() {
-    use fe_core::RoughSurface;
     let (lambda, amplitude, mu_i) = (100.0, 2.0, 0.5);
     let text = format!(
         "Scene(surface: Sine(wavelength_um: {lambda}, amplitude_um: {amplitude}), material: NeoHooke(c10_mpa: 1.5, bulk_mpa: 3000.0), \
@@ -176,14 +175,7 @@ fn coulomb_interface_of_half_on_a_curved_surface() {
     let r = Simulation::new(scene).unwrap().run().unwrap();
     let s = r.summary.sliding.as_ref().unwrap();
     let surface = surface::Sine::new(lambda, amplitude).unwrap();
-    let slid = r.history.samples.last().unwrap().slide_um;
-    let (mut slip, mut normal) = (0.0, 0.0);
-    for n in &r.contact_nodes {
-        let arc = (1.0 + surface.slope(n.x_surface + slid).powi(2)).sqrt();
-        slip += n.pressure * n.tributary * arc;
-        normal += n.pressure * n.tributary / arc;
-    }
-    let expected = mu_i * slip / normal;
+    let expected = slip_work_mu(&r, &surface, mu_i);
     println!(
         "µ_i = {mu_i}: µ_force {:.5}, µ_energy {:.5}, slip work {expected:.5}, balance {:+.3} %, {} steps, {} + {} Newton iterations, {} cut-backs",
         s.mu_force,

@@ -3,6 +3,8 @@
 //! for bit; a slide whose linear solver fails for good reports where (time, slide, step,
 //! each attempt's residual) and hands its monitor the record up to the last converged step.
 
+mod common;
+
 use contact::Penalty;
 use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
@@ -17,29 +19,12 @@ use fe_core::sliding::{
 use fe_core::solvers::FaerLdlt;
 use fe_core::sparse::CscMatrix;
 use fe_core::{CellState, Constitutive, FeError, LinearSolver, SolverError};
-use material::prony::{PronySeries, PronyTerm};
 use postproc::friction::ForceEstimator;
 
 /// A viscoelastic cell (λ = 20 µm, 20 µm high, two Prony terms) indented to 0.5 MPa on a
 /// sine of amplitude 0.5 µm, with a Coulomb interface of friction `mu` (0: frictionless).
 fn indented(mu: f64) -> (CellModel, CellState) {
-    let terms = [
-        PronyTerm {
-            fraction: 0.6,
-            tau_s: 1e-3,
-        },
-        PronyTerm {
-            fraction: 0.2,
-            tau_s: 1e-1,
-        },
-    ];
-    let law = material::Viscoelastic::new(
-        material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
-        PronySeries::new(&terms).unwrap(),
-        None,
-        25.0,
-    )
-    .unwrap();
+    let law = common::two_term_rubber();
     let lambda = 20.0;
     let mesh = CellMesh::build(&MeshSettings::new(lambda, 20.0, 0.5)).unwrap();
     let stiffness = contact::default_stiffness(10.0, law.plane_strain_modulus(), 0.5);

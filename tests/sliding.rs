@@ -355,7 +355,6 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
 /// (the 500 µm one gives the same µ to 1e-5 but takes 9× longer to pass the stick phase).
 #[test]
 fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
-    use fe_core::RoughSurface;
     let reference = reference("sliding");
     let (lambda, amplitude, mu_interface) = (100.0, 2.0, 0.1);
     for law in ["Penalty", "AugmentedLagrange"] {
@@ -369,14 +368,7 @@ fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
         ]);
         let s = sliding(&r);
         let surface = surface::Sine::new(lambda, amplitude).unwrap();
-        let slid = r.history.samples.last().unwrap().slide_um;
-        let (mut slip, mut normal) = (0.0, 0.0);
-        for n in &r.contact_nodes {
-            let arc = (1.0 + surface.slope(n.x_surface + slid).powi(2)).sqrt();
-            slip += n.pressure * n.tributary * arc;
-            normal += n.pressure * n.tributary / arc;
-        }
-        let expected = mu_interface * slip / normal;
+        let expected = common::slip_work_mu(&r, &surface, mu_interface);
         println!(
             "{law}, sine, µ_interface {mu_interface}: µ_force {:.5}, µ_energy {:.5}, slip work predicts {expected:.5}; ALLFD {:.4e} of W_ext {:.4e}, balance {:+.3} %, contact fraction {:.3}, {} steps, {} + {} Newton iterations",
             s.mu_force,

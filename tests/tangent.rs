@@ -2,6 +2,8 @@
 //! (`fe_core::tangent_check`) on sliding states: elements, contact face, curvature and the
 //! Coulomb interface in stick and slip, all at once.
 
+mod common;
+
 use contact::Penalty;
 use fe_core::dofs::TopCondition;
 use fe_core::element::Volumetric;
@@ -11,7 +13,6 @@ use fe_core::model::{CellModel, CellParts};
 use fe_core::solvers::FaerLu;
 use fe_core::tangent_check::{sliding_probe, tangent_check_ladder, TangentCheck};
 use fe_core::{CellState, Constitutive, StepLoad};
-use material::prony::{PronySeries, PronyTerm};
 
 /// A cell (λ = 20 µm, 20 µm high) indented to 0.5 MPa on a sine of amplitude 0.5 µm, with a
 /// penalty contact of interface friction `mu`.
@@ -71,23 +72,7 @@ fn tangent_matches_finite_differences_with_coulomb_stick_and_slip() {
 /// Measured: 2.1e−10 at h = 1e−5 µm (round-off above: 1.7e−9 at 1e−6, 2.0e−8 at 1e−7).
 #[test]
 fn tangent_matches_finite_differences_frictionless_viscoelastic() {
-    let terms = [
-        PronyTerm {
-            fraction: 0.6,
-            tau_s: 1e-3,
-        },
-        PronyTerm {
-            fraction: 0.2,
-            tau_s: 1e-1,
-        },
-    ];
-    let law = material::Viscoelastic::new(
-        material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
-        PronySeries::new(&terms).unwrap(),
-        None,
-        25.0,
-    )
-    .unwrap();
+    let law = common::two_term_rubber();
     let (mut model, mut state) = indented(Box::new(law), 0.0);
     let step = sliding_probe(&model, &mut state, 0.3, 1e-3);
     let ladder = check(&mut model, &mut state, &step);

@@ -216,3 +216,40 @@ impl Reference {
         );
     }
 }
+
+/// µ of a Coulomb interface of friction `mu_interface` in full slip over the final contact of
+/// `r` on `surface`: µ_i Σ p L_arc / Σ p L_normal (the slip work along the surface over the
+/// normal load), the value sliding must give when the rubber itself dissipates nothing.
+pub fn slip_work_mu(r: &RunResult, surface: &dyn fe_core::RoughSurface, mu_interface: f64) -> f64 {
+    let slid = r.history.samples.last().map_or(0.0, |s| s.slide_um);
+    let (mut slip, mut normal) = (0.0, 0.0);
+    for n in &r.contact_nodes {
+        let arc = (1.0 + surface.slope(n.x_surface + slid).powi(2)).sqrt();
+        slip += n.pressure * n.tributary * arc;
+        normal += n.pressure * n.tributary / arc;
+    }
+    mu_interface * slip / normal
+}
+
+/// A two-term Mooney–Rivlin rubber (c10 = 4, c01 = 1, K = 5000 MPa; 60 % relaxing in 1 ms,
+/// 20 % in 0.1 s) at 25 °C.
+pub fn two_term_rubber() -> material::Viscoelastic {
+    use material::prony::{PronySeries, PronyTerm};
+    let terms = [
+        PronyTerm {
+            fraction: 0.6,
+            tau_s: 1e-3,
+        },
+        PronyTerm {
+            fraction: 0.2,
+            tau_s: 1e-1,
+        },
+    ];
+    material::Viscoelastic::new(
+        material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
+        PronySeries::new(&terms).unwrap(),
+        None,
+        25.0,
+    )
+    .unwrap()
+}

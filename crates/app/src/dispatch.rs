@@ -158,24 +158,7 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
 /// written: no output file may carry one.
 fn refuse_non_finite(result: &RunResult) -> Result<(), AppError> {
     let mut bad: Vec<String> = result.summary.non_finite().iter().map(|k| k.to_string()).collect();
-    let finite = |s: &fe_core::SlidingSample| {
-        [
-            s.time_s,
-            s.slide_um,
-            s.force_x,
-            s.force_y,
-            s.stored_energy,
-            s.viscous_dissipation,
-            s.friction_work,
-            s.external_work,
-            s.contact_fraction,
-            s.penetration_um,
-            s.top_displacement_um,
-        ]
-        .iter()
-        .all(|v| v.is_finite())
-    };
-    if let Some(i) = result.history.samples.iter().position(|s| !finite(s)) {
+    if let Some(i) = result.history.samples.iter().position(|s| !s.is_finite()) {
         bad.push(format!("the history from sample {i}"));
     }
     if bad.is_empty() {

@@ -53,6 +53,25 @@ fn collect_until_done(dir: &str, limit: Duration) -> Output {
     }
 }
 
+/// Starts the one-node SLURM (idempotent).
+fn slurm_up() {
+    let up = Command::new(repo().join("scripts/slurm-single-node.sh"))
+        .arg("up")
+        .output()
+        .expect("the SLURM script runs");
+    assert!(up.status.success(), "SLURM did not come up:\n{}", text(&up));
+}
+
+/// The job id that `hysfric sweep … --submit` printed.
+fn job_id(o: &Output) -> String {
+    text(o)
+        .lines()
+        .find_map(|l| l.strip_prefix("submitted job "))
+        .and_then(|l| l.split(&[';', ' ']).next())
+        .expect("a job id")
+        .to_string()
+}
+
 fn modified(path: &Path) -> SystemTime {
     std::fs::metadata(path).and_then(|m| m.modified()).expect("mtime")
 }
@@ -60,11 +79,7 @@ fn modified(path: &Path) -> SystemTime {
 #[test]
 #[ignore = "installs and starts a one-node SLURM (root, apt-get); run with --ignored"]
 fn a_study_on_slurm_equals_the_local_sweep_and_survives_lost_tasks() {
-    let up = Command::new(repo().join("scripts/slurm-single-node.sh"))
-        .arg("up")
-        .output()
-        .expect("the SLURM script runs");
-    assert!(up.status.success(), "SLURM did not come up:\n{}", text(&up));
+    slurm_up();
     let tmp = tempfile::tempdir().expect("tempdir");
     let files: Vec<String> = SCENES
         .iter()
@@ -105,12 +120,7 @@ fn a_study_on_slurm_equals_the_local_sweep_and_survives_lost_tasks() {
         .expect("sbatch");
     assert!(test_only.status.success(), "{}", text(&test_only));
     println!("$ sbatch --test-only sweep.sbatch\n{}", text(&test_only));
-    let job = text(&o)
-        .lines()
-        .find_map(|l| l.strip_prefix("submitted job "))
-        .and_then(|l| l.split(';').next())
-        .expect("a job id")
-        .to_string();
+    let job = job_id(&o);
     // Task 3 waits behind the %2 limit: cancel it before it starts.
     let cancel = Command::new("scancel")
         .arg(format!("{job}_3"))
@@ -191,11 +201,7 @@ fn a_study_on_slurm_equals_the_local_sweep_and_survives_lost_tasks() {
 #[test]
 #[ignore = "installs and starts a one-node SLURM (root, apt-get); run with --ignored"]
 fn a_task_stopped_at_its_time_limit_resumes_from_its_checkpoint() {
-    let up = Command::new(repo().join("scripts/slurm-single-node.sh"))
-        .arg("up")
-        .output()
-        .expect("the SLURM script runs");
-    assert!(up.status.success(), "SLURM did not come up:\n{}", text(&up));
+    slurm_up();
     let tmp = tempfile::tempdir().expect("tempdir");
     let scene = repo().join("scenes/default.ron").display().to_string();
     let set = ["--set", PREVIEW, "--set", "output.checkpoint_every=0"];
@@ -207,12 +213,7 @@ fn a_task_stopped_at_its_time_limit_resumes_from_its_checkpoint() {
     let mut args = vec!["sweep", "--slurm", cluster_s, "--submit", &scene];
     args.extend(set);
     let o = hysfric(&args);
-    let job = text(&o)
-        .lines()
-        .find_map(|l| l.strip_prefix("submitted job "))
-        .and_then(|l| l.split(';').next())
-        .expect("a job id")
-        .to_string();
+    let job = job_id(&o);
     // Wait until the task is sliding (its log shows a period), then TERM it as a time limit would.
     let log = cluster.join(format!("logs/{job}_0.out"));
     let start = Instant::now();

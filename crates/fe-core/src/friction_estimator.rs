@@ -28,6 +28,27 @@ pub struct SlidingSample {
     pub top_displacement_um: f64,
 }
 
+impl SlidingSample {
+    /// Whether every recorded value is finite (none may reach an output).
+    pub fn is_finite(&self) -> bool {
+        [
+            self.time_s,
+            self.slide_um,
+            self.force_x,
+            self.force_y,
+            self.stored_energy,
+            self.viscous_dissipation,
+            self.friction_work,
+            self.contact_fraction,
+            self.penetration_um,
+            self.external_work,
+            self.top_displacement_um,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+}
+
 /// The record an estimator reads.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SlidingHistory {
