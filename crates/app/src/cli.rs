@@ -76,6 +76,36 @@ pub enum Command {
     /// (speed_mm_s or temperature_C, mu_force, mu_energy, contact_fraction, iterations,
     /// linear_iterations, continued, wall_s).
     SteadyCurve(SteadyCurveArgs),
+    /// Write a commented starter scene (and the files it refers to); without NAME, list them.
+    ///
+    /// Example: hysfric example fit --out my/fit.ron && hysfric run my/fit.ron
+    Example(ExampleArgs),
+}
+
+/// `hysfric example`.
+#[derive(Args)]
+pub struct ExampleArgs {
+    /// Which example; omit it for the list.
+    #[arg(value_enum)]
+    pub name: Option<ExampleName>,
+    /// Write the scene to FILE (its companion files beside it) instead of printing it.
+    #[arg(long, value_name = "FILE", requires = "name")]
+    pub out: Option<std::path::PathBuf>,
+}
+
+/// The starter scenes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExampleName {
+    /// A rubber block slid over a rigid sine.
+    Sine,
+    /// Two superposed harmonics (the study's A+B).
+    Superposed,
+    /// A measured profile (CSV).
+    Measured,
+    /// A viscoelastic rubber from a Prony fit.
+    Fit,
+    /// The steady-state sliding procedure.
+    Steady,
 }
 
 /// `hysfric steady-curve`.

@@ -514,6 +514,37 @@ fn a_fresh_run_leaves_no_stale_file() {
     assert!(dir.path().join("r/notes.txt").exists(), "a user's file is left alone");
 }
 
+/// Every starter scene is written with the files it refers to and passes `check`; the
+/// measured example's profile is recovered by its two harmonics; nothing is overwritten.
+#[test]
+fn examples_are_valid_starting_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(&["example"], dir.path());
+    let list = String::from_utf8_lossy(&o.stdout);
+    for name in ["sine", "superposed", "measured", "fit", "steady"] {
+        assert!(list.contains(&format!("  {name} ")), "{list}");
+        let file = format!("{name}/{name}.ron");
+        let o = hysfric(&["example", name, "--out", &file], dir.path());
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let o = hysfric(&["check", &file], dir.path());
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let printed = hysfric(&["example", name], dir.path());
+        assert_eq!(
+            String::from_utf8_lossy(&printed.stdout),
+            std::fs::read_to_string(dir.path().join(&file)).unwrap()
+        );
+    }
+    let o = hysfric(&["check", "measured/measured.ron"], dir.path());
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        said.contains("λ = 100.0000 µm, A = 3.99999") && said.contains("λ = 20.0000 µm, A = 0.5000"),
+        "{said}"
+    );
+    let o = hysfric(&["example", "fit", "--out", "fit/fit.ron"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("never overwrites"), "{}", stderr(&o));
+}
+
 /// A SLURM study is written, not run, without --submit: the script passes `bash -n`, the
 /// collector finds every task missing, and options SLURM would refuse are refused here.
 #[test]

@@ -4,6 +4,7 @@
 mod bench;
 mod check;
 mod curves;
+mod example;
 mod fit;
 mod run;
 mod spectral;
@@ -15,6 +16,7 @@ use std::path::{Path, PathBuf};
 pub use bench::bench;
 pub use check::check;
 pub use curves::curves;
+pub use example::example;
 pub use fit::fit;
 pub use run::run;
 pub use spectral::spectral;
@@ -35,6 +37,7 @@ pub fn dispatch(command: Command) -> Result<(), AppError> {
         Command::Sweep(a) => sweep(a),
         Command::Bench(a) => bench(a),
         Command::SteadyCurve(a) => steady_curve::steady_curve(a),
+        Command::Example(a) => example(a),
     }
 }
 
