@@ -165,7 +165,7 @@ impl CellModel {
     /// The undeformed, unloaded state: zero displacements, the surface at shift 0, virgin
     /// branch history, no multipliers and no stick points.
     pub fn initial_state(&self) -> CellState {
-        let slot = self.history_len.max(1);
+        let slot = self.history_slot();
         let mut history = vec![0.0; slot * self.mesh.elements.len()];
         if self.history_len > 0 {
             let hl = self.law.history_len();
@@ -194,6 +194,12 @@ impl CellModel {
     /// An empty matrix with the model's (fixed) sparsity pattern.
     pub fn matrix(&self) -> CscMatrix {
         self.pattern.clone()
+    }
+
+    /// Branch-history values stored per element (at least 1, so that the buffers index
+    /// alike for laws without history).
+    pub(crate) fn history_slot(&self) -> usize {
+        self.history_len.max(1)
     }
 
     /// Number of free unknowns.

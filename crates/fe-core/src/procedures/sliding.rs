@@ -335,16 +335,15 @@ impl<'m, 'o> Sliding<'m, 'o> {
         top: usize,
         observe: ContactObserver<'o>,
     ) -> Result<Self, FeError> {
-        let fresh = model.initial_state();
+        // The shapes of the model's state, without building one (the history alone may take
+        // gigabytes).
+        let history_values = model.history_slot() * model.mesh.elements.len();
+        let face = model.mesh.bottom.len();
         let shapes = [
-            ("unknowns", c.state.u.len(), fresh.u.len()),
-            (
-                "history values",
-                c.state.history_committed.len(),
-                fresh.history_committed.len(),
-            ),
-            ("face multipliers", c.state.multipliers.len(), fresh.multipliers.len()),
-            ("stick points", c.state.stick_points.len(), fresh.stick_points.len()),
+            ("unknowns", c.state.u.len(), model.size()),
+            ("history values", c.state.history_committed.len(), history_values),
+            ("face multipliers", c.state.multipliers.len(), face),
+            ("stick points", c.state.stick_points.len(), face),
         ];
         if let Some((what, have, want)) = shapes.into_iter().find(|(_, have, want)| have != want) {
             return Err(FeError::Invalid(format!(
