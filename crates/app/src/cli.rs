@@ -22,6 +22,12 @@ pub struct Cli {
     /// displacement, and every Newton iteration) to stderr.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     pub verbose: u8,
+    /// No progress and no warnings: only errors (and the results a command prints).
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Logs as JSON lines on stderr (one object per event, for log collectors); no progress bar.
+    #[arg(long, global = true)]
+    pub log_json: bool,
     #[command(subcommand)]
     pub command: Command,
 }

@@ -8,7 +8,7 @@ use material::linear_viscoelastic::LinearViscoelastic;
 
 use crate::error::AppError;
 use crate::output::write_atomic;
-use crate::svg::{log_x_plot, per_temperature, Panel};
+use crate::plots::{log_x_plot, per_temperature, Panel};
 
 /// Frequencies of the curves: 1e-8 … 1e16 Hz, 10 points per decade.
 pub fn frequency_grid() -> Vec<f64> {
@@ -79,11 +79,13 @@ pub fn write_curves(dir: &Path, points: &[CurvePoint], temperatures: &[f64], tit
             y_label: "E' (MPa)".into(),
             log_y: true,
             series: series(&|p| p.storage_mpa),
+            ..Panel::default()
         },
         Panel {
             y_label: "tan δ".into(),
             log_y: false,
             series: series(&|p| p.loss_mpa / p.storage_mpa),
+            ..Panel::default()
         },
     ];
     let svg = log_x_plot(

@@ -17,7 +17,7 @@ use crate::spectral_cmd::{self, SpectralSummary};
 #[derive(Debug, Clone)]
 pub enum Outcome {
     /// A finite-element run.
-    FiniteElement(Box<RunResult>),
+    FiniteElement(Box<RunResult>, Vec<String>),
     /// A spectral steady-sliding solve.
     Spectral(SpectralSummary),
 }
@@ -85,15 +85,22 @@ pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, Ap
 
 /// The files a run writes (a fresh run removes them first, so that no earlier run's file is
 /// left beside the new results; other files in the directory are not touched).
-pub const OUTPUTS: [&str; 5] = [
+pub const OUTPUTS: [&str; 11] = [
     "summary.json",
     "contact_pressure.csv",
     "history.csv",
     "deformed_profile.csv",
     "checkpoint.bin",
+    crate::output::fields::PVD_FILE,
+    "mu_history.svg",
+    "contact_pressure.svg",
+    "deformed_face.svg",
+    "report.md",
+    "report.html",
 ];
 
 fn clear_outputs(dir: &Path) -> Result<(), AppError> {
+    crate::output::fields::clear(dir)?;
     for name in OUTPUTS {
         let file = dir.join(name);
         if file.exists() {
@@ -142,16 +149,39 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
         write_summary(dir, &done, Some(&summary), scene)?;
         return Ok(Outcome::Spectral(summary));
     }
-    let result = Simulation::new(scene.clone())?.run_kept(Some(keep))?;
+    let mut simulation = Simulation::new(scene.clone())?;
+    if scene.output.vtk {
+        simulation = simulation.with_fields(dir);
+    }
+    let result = simulation.run_kept(Some(keep))?;
     refuse_non_finite(&result)?;
-    write_run(dir, &result)?;
+    let mut written = write_run(dir, &result)?;
+    let snapshots = crate::output::fields::count(dir);
+    if snapshots > 0 {
+        written.push(format!(
+            "{} + {}/ ({snapshots} snapshot{})",
+            crate::output::fields::PVD_FILE,
+            crate::output::fields::VTK_DIR,
+            if snapshots == 1 { "" } else { "s" }
+        ));
+    }
+    let plots = crate::plots::run::write(
+        dir,
+        &result,
+        scene.loading.pressure_mpa,
+        scene.surface.build_in(scene.base_dir.as_deref())?.period(),
+    )?;
+    written.extend(plots.iter().map(|(n, _)| n.clone()));
+    written.extend(["report.md".to_string(), "report.html".to_string()]);
+    written.insert(0, "summary.json".into());
+    crate::output::report::write(dir, scene, &result, &plots, &written)?;
     write_summary(dir, &done, Some(&result.summary), scene)?;
     // Only now is the checkpoint not needed: the results are written.
     let file = crate::checkpoint::path(dir);
     if file.exists() {
         std::fs::remove_file(&file).map_err(|source| AppError::Io { path: file, source })?;
     }
-    Ok(Outcome::FiniteElement(Box::new(result)))
+    Ok(Outcome::FiniteElement(Box::new(result), written))
 }
 
 /// Stops a run whose results hold a NaN or an infinity, naming them, before anything is
@@ -198,18 +228,9 @@ impl Outcome {
                     dir.display()
                 );
             }
-            Outcome::FiniteElement(result) => {
+            Outcome::FiniteElement(result, written) => {
                 out.push_str(&human_summary(result));
-                let history = if result.history.samples.is_empty() {
-                    ""
-                } else {
-                    ", history.csv"
-                };
-                let _ = writeln!(
-                    out,
-                    "written   {}/summary.json, contact_pressure.csv{history}",
-                    dir.display()
-                );
+                let _ = writeln!(out, "written   {}/{}", dir.display(), written.join(", "));
             }
         }
         out

@@ -10,7 +10,7 @@ use material::prony_fit::{FitErrors, FitSettings, FitTarget};
 
 use crate::error::AppError;
 use crate::output::write_atomic;
-use crate::svg::{log_x_plot, Panel, Series};
+use crate::plots::{log_x_plot, Panel, Series};
 
 /// What the user asked for.
 #[derive(Debug, Clone)]
@@ -242,29 +242,25 @@ fn plot(o: &FitOutcome, data: &Path) -> String {
             y_label: "E' (MPa)".into(),
             log_y: true,
             series: vec![
-                Series {
-                    label: "shifted isotherms".into(),
-                    points: o.master.iter().map(|p| (p.frequency_hz, p.storage_mpa)).collect(),
-                },
-                Series {
-                    label: "Prony fit".into(),
-                    points: model.iter().map(|m| (m.0, m.1)).collect(),
-                },
+                Series::points(
+                    "shifted isotherms",
+                    o.master.iter().map(|p| (p.frequency_hz, p.storage_mpa)).collect(),
+                ),
+                Series::line("Prony fit", model.iter().map(|m| (m.0, m.1)).collect()),
             ],
+            ..Panel::default()
         },
         Panel {
             y_label: "tan δ".into(),
             log_y: false,
             series: vec![
-                Series {
-                    label: "shifted isotherms".into(),
-                    points: o.master.iter().map(|p| (p.frequency_hz, p.tan_delta())).collect(),
-                },
-                Series {
-                    label: "Prony fit".into(),
-                    points: model.iter().map(|m| (m.0, m.2)).collect(),
-                },
+                Series::points(
+                    "shifted isotherms",
+                    o.master.iter().map(|p| (p.frequency_hz, p.tan_delta())).collect(),
+                ),
+                Series::line("Prony fit", model.iter().map(|m| (m.0, m.2)).collect()),
             ],
+            ..Panel::default()
         },
     ];
     log_x_plot(

@@ -18,13 +18,14 @@ pub mod fit_cmd;
 pub mod interrupt;
 pub mod output;
 pub mod overrides;
+pub mod plots;
+pub mod progress;
 pub mod resolved;
 pub mod scene;
 pub mod simulation;
 pub mod spectral_cmd;
 pub mod steady_curve;
 pub mod study;
-pub mod svg;
 pub mod tangent_cmd;
 pub mod wiring;
 

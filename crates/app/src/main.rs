@@ -9,18 +9,27 @@ use hysfric::cli::Cli;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let level = match cli.verbose {
-        0 => "warn",
-        1 => "info",
+    let level = match (cli.quiet, cli.verbose) {
+        (true, _) => "error",
+        (false, 0) => "warn",
+        (false, 1) => "info",
         _ => "debug",
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| level.into());
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
+    let terminal = std::io::stderr().is_terminal();
+    use hysfric::progress::{set_mode, LogWriter, Mode};
+    set_mode(match (cli.quiet || cli.log_json, terminal) {
+        (true, _) => Mode::Off,
+        (false, true) => Mode::Bar,
+        (false, false) => Mode::Lines,
+    });
+    let logs = tracing_subscriber::fmt().with_env_filter(filter).with_writer(LogWriter);
+    if cli.log_json {
+        logs.json().with_ansi(false).init();
+    } else {
         // Colour codes only for a terminal: logs of sweeps and SLURM tasks are files.
-        .with_ansi(std::io::stderr().is_terminal())
-        .init();
+        logs.with_ansi(terminal).init();
+    }
     hysfric::interrupt::install();
     match hysfric::commands::dispatch(cli.command) {
         Ok(()) => ExitCode::SUCCESS,

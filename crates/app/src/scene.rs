@@ -95,11 +95,20 @@ pub struct OutputSettings {
     /// Transient runs: write `checkpoint.bin` every this many sliding steps, to resume from
     /// after a kill (default 100; 0: only when interrupted by Ctrl-C or SIGTERM).
     pub checkpoint_every: usize,
+    /// Write ParaView files (`run.pvd`, `vtk/*.vtu`) of the end of the indentation and the
+    /// last step (default true).
+    pub vtk: bool,
+    /// Also write them every this many sliding steps (default 0: only those two).
+    pub vtk_every: usize,
 }
 
 impl Default for OutputSettings {
     fn default() -> Self {
-        Self { checkpoint_every: 100 }
+        Self {
+            checkpoint_every: 100,
+            vtk: true,
+            vtk_every: 0,
+        }
     }
 }
 

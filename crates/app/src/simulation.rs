@@ -20,9 +20,11 @@ use surface::SurfaceSpec;
 pub use crate::checkpoint::Checkpointing;
 use crate::checkpoint::Keeper;
 use crate::error::AppError;
+use crate::output::fields::FieldSeries;
 use crate::output::{
     ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
 };
+use crate::progress::SlideProgress;
 use crate::scene::Scene;
 use crate::wiring;
 
@@ -43,6 +45,8 @@ pub struct Simulation {
     loading_modulus: f64,
     /// Wall-clock seconds of the run before it was resumed.
     prior_s: f64,
+    /// Where ParaView files go (none: not written).
+    fields_dir: Option<std::path::PathBuf>,
 }
 
 impl Simulation {
@@ -84,6 +88,7 @@ impl Simulation {
             linear,
             loading_modulus,
             prior_s: 0.0,
+            fields_dir: None,
         })
     }
 
@@ -97,6 +102,26 @@ impl Simulation {
         self.model = CellModel::new(parts)?;
         self.solver = wiring::solver(&self.scene);
         Ok(())
+    }
+
+    /// Writes ParaView files of the run into `dir` (`output::fields`): the end of the
+    /// indentation, every `output.vtk_every` sliding steps and the last step.
+    pub fn with_fields(mut self, dir: &std::path::Path) -> Self {
+        self.model.track_element_dissipation();
+        self.fields_dir = Some(dir.to_path_buf());
+        self
+    }
+
+    /// The field series of this run (`resumed`: keep an earlier run's entries).
+    fn field_series(&self, s: &SlidingSettings, resumed: bool) -> Option<FieldSeries> {
+        let dir = self.fields_dir.as_deref()?;
+        Some(FieldSeries::new(
+            dir,
+            self.scene.output.vtk_every,
+            self.model.surface.period(),
+            0.5 * s.speed * s.acceleration_time,
+            resumed,
+        ))
     }
 
     /// The scene being run.
@@ -132,10 +157,16 @@ impl Simulation {
             return self.run_steady();
         }
         let resumed = keep.as_ref().and_then(|k| k.resume.clone());
+        let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
+        let mut fields = self.field_series(&s, resumed.is_some());
+        let mut indentation_view = (Vec::new(), Vec::new());
         let (mut state, mut report, begin) = match resumed {
             Some(c) => {
                 tracing::info!(slid_um = c.slide.slid_um(), "resuming the slide from its checkpoint");
                 self.prior_s = c.elapsed_s;
+                if let Some(f) = fields.as_mut() {
+                    f.resume_at(c.slide.report.steps, c.slide.slid_um());
+                }
                 (
                     c.slide.state.clone(),
                     c.indentation,
@@ -150,14 +181,27 @@ impl Simulation {
                     self.scene.loading.pressure_mpa,
                     &settings,
                 )?;
+                crate::progress::note(&format!(
+                    "indented: {} increments, {} Newton iterations, {:.1} s",
+                    report.steps,
+                    report.newton_iterations,
+                    self.start.elapsed().as_secs_f64()
+                ));
+                if let Some(f) = fields.as_mut() {
+                    f.snapshot(&self.model, &state, self.scene.loading.indentation_time_s, &[])?;
+                }
+                indentation_view = (self.model.contact_nodes(&state), surface_line(&self.model, &state));
                 (state, report, None)
             }
         };
         let mut slid = None;
         if self.scene.loading.speed_mm_s > 0.0 {
-            let s = wiring::sliding_settings(&self.scene, self.model.surface.as_ref(), self.model.mesh.contact_size);
             let begin = begin.unwrap_or_else(|| SlideBegin::Start(state, self.sliding_start(&report)));
-            let (slid_state, sr) = self.slide(begin, &report, &s, keep.as_ref())?;
+            let (slid_state, sr) = self.slide(begin, &report, &s, keep.as_ref(), fields.as_mut())?;
+            if let Some(f) = fields.as_mut() {
+                let time = sr.history.samples.last().map_or(0.0, |x| x.time_s);
+                f.finish(&self.model, &slid_state, time)?;
+            }
             state = slid_state;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
@@ -187,6 +231,10 @@ impl Simulation {
             summary,
             contact_nodes: nodes,
             history: slid.map(|(sr, _)| sr.history).unwrap_or_default(),
+            indentation_nodes: indentation_view.0,
+            surface_line: surface_line(&self.model, &state),
+            indentation_surface_line: indentation_view.1,
+            steady_from_um: 0.5 * s.speed * s.acceleration_time,
         })
     }
 
@@ -295,6 +343,7 @@ impl Simulation {
         ind: &IndentationReport,
         s: &SlidingSettings,
         keep: Option<&Checkpointing>,
+        fields: Option<&mut FieldSeries>,
     ) -> Result<(CellState, SlidingReport), AppError> {
         let observe = |m: &CellModel, st: &CellState| {
             let c = summarize(
@@ -315,9 +364,16 @@ impl Simulation {
             stopping: false,
             partial: None,
         });
-        let monitor: &mut dyn SlideMonitor = match keeper.as_mut() {
+        let inner: &mut dyn SlideMonitor = match keeper.as_mut() {
             Some(k) => k,
             None => &mut unmonitored,
+        };
+        let period = self.model.surface.period();
+        let acc = 0.5 * s.speed * s.acceleration_time;
+        let mut monitor = RunMonitor {
+            inner,
+            fields,
+            progress: SlideProgress::new(period, acc, acc + s.min_periods.max(2) as f64 * period),
         };
         let end = slide_monitored(
             &mut self.model,
@@ -326,8 +382,9 @@ impl Simulation {
             s,
             &observe,
             &ForceEstimator,
-            monitor,
+            &mut monitor,
         );
+        drop(monitor);
         match end {
             Ok(SlideEnd::Finished(state, report)) => Ok((state, report)),
             Ok(SlideEnd::Stopped(c)) => Err(AppError::Interrupted {
@@ -402,6 +459,39 @@ impl Simulation {
             );
         }
         Ok(summary)
+    }
+}
+
+/// The surface under the cell in `state`, sampled at 1024 intervals over the period, µm.
+pub(crate) fn surface_line(model: &CellModel, state: &CellState) -> Vec<(f64, f64)> {
+    let grid = crate::output::fields::surface_grid(model, state, 1024);
+    grid.points.iter().map(|p| (p[0], p[1])).collect()
+}
+
+/// The slide's monitor in a run: checkpoints and interrupts (`inner`), field snapshots and
+/// progress.
+struct RunMonitor<'a> {
+    inner: &'a mut dyn SlideMonitor,
+    fields: Option<&'a mut FieldSeries>,
+    progress: SlideProgress,
+}
+
+impl SlideMonitor for RunMonitor<'_> {
+    fn boundary(&mut self, steps: usize) -> fe_core::sliding::Boundary {
+        self.inner.boundary(steps)
+    }
+    fn checkpoint(&mut self, checkpoint: &fe_core::sliding::SlideCheckpoint) -> Result<(), fe_core::FeError> {
+        self.inner.checkpoint(checkpoint)
+    }
+    fn failed(&mut self, report: &SlidingReport) {
+        self.inner.failed(report);
+    }
+    fn accepted(&mut self, model: &CellModel, state: &CellState, sample: &fe_core::SlidingSample) {
+        if let Some(f) = self.fields.as_deref_mut() {
+            f.accepted(model, state, sample);
+        }
+        self.progress.step(sample);
+        self.inner.accepted(model, state, sample);
     }
 }
 

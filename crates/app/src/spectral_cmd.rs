@@ -13,8 +13,8 @@ use serde::Serialize;
 
 use crate::error::AppError;
 use crate::output::write_atomic;
+use crate::plots::{log_x_plot, per_temperature, Panel};
 use crate::scene::Scene;
-use crate::svg::{log_x_plot, per_temperature, Panel};
 
 /// What a spectral run reports (`summary.json`; keys shared with the FE mean the same).
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -199,11 +199,13 @@ pub fn master_curves(
             y_label: "µ (hysteretic)".into(),
             log_y: false,
             series: series(&|s| s.mu_spectral),
+            ..Panel::default()
         },
         Panel {
             y_label: "contact fraction".into(),
             log_y: false,
             series: series(&|s| s.contact_fraction),
+            ..Panel::default()
         },
     ];
     let svg = log_x_plot(

@@ -506,7 +506,7 @@ fn a_fresh_run_leaves_no_stale_file() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let said = String::from_utf8_lossy(&o.stdout);
-    assert!(said.contains("/summary.json, contact_pressure.csv\n"), "{said}");
+    assert!(said.contains("/summary.json, contact_pressure.csv, run.pvd"), "{said}");
     assert!(
         !dir.path().join("r/deformed_profile.csv").exists(),
         "the spectral run's profile is stale"

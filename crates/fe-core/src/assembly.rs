@@ -13,7 +13,9 @@ use crate::state::CellState;
 impl CellModel {
     /// Adds every element's residual (and tangent) at `u` after a time step `dt` (s) from the
     /// committed history of `state` into `residual` (`tangent`), writing the trial history;
-    /// returns the elements' energies and potential.
+    /// returns the elements' energies and potential. With `per_element`, each element's
+    /// dissipation is written there too.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn assemble_elements(
         &self,
         state: &mut CellState,
@@ -22,6 +24,7 @@ impl CellModel {
         residual: &mut [f64],
         mut tangent: Option<&mut CscMatrix>,
         energies: bool,
+        mut per_element: Option<&mut [f64]>,
     ) -> Result<Evaluation, FeError> {
         let request = Request {
             tangent: tangent.is_some(),
@@ -58,8 +61,11 @@ impl CellModel {
             has_energies: energies || self.history_len == 0,
             ..Evaluation::default()
         };
-        for (out, sc) in outputs.into_iter().zip(&self.element_scatter) {
+        for (e, (out, sc)) in outputs.into_iter().zip(&self.element_scatter).enumerate() {
             let out = out?;
+            if let Some(d) = per_element.as_deref_mut() {
+                d[e] = out.dissipation;
+            }
             eval.stored_energy += out.stored_energy;
             eval.potential += out.potential;
             eval.potential_scale += out.potential.abs();

@@ -402,7 +402,7 @@ fn jacobian_and_derivatives(
 /// The mean dilatation `θ = a(x)/V`, its gradient `∂a/∂x` (µm) and, at finite strain, the
 /// area Hessian; under small kinematics `θ = 1 + (∂a/∂X · u)/V`.
 #[inline]
-fn dilatation(
+pub(crate) fn dilatation(
     geometry: &ElementGeometry,
     u: &[f64; 8],
     uv: &SVector<f64, 8>,

@@ -29,6 +29,7 @@ pub mod dofs;
 pub mod element;
 pub mod error;
 pub mod face_spacing;
+pub mod fields;
 pub mod friction_estimator;
 pub mod input_file;
 pub mod linear_solver;

@@ -86,6 +86,9 @@ pub struct CellModel {
     pattern: CscMatrix,
     /// History values per element (4 integration points × the law's length).
     pub(crate) history_len: usize,
+    /// Per element, the viscous dissipation of the last evaluation with energies, when
+    /// tracked ([`CellModel::track_element_dissipation`]).
+    pub(crate) element_dissipation: Option<Vec<f64>>,
     assembly_seconds: f64,
 }
 
@@ -158,6 +161,7 @@ impl CellModel {
             node_scatter,
             tributary,
             pattern,
+            element_dissipation: None,
             assembly_seconds: 0.0,
         })
     }
@@ -237,7 +241,18 @@ impl CellModel {
             k.clear();
         }
         self.law.prepare_time_step(step.dt);
-        let mut eval = self.assemble_elements(state, step.dt, u, residual, tangent.as_deref_mut(), energies)?;
+        let mut per_element = self.element_dissipation.take();
+        let assembled = self.assemble_elements(
+            state,
+            step.dt,
+            u,
+            residual,
+            tangent.as_deref_mut(),
+            energies,
+            per_element.as_deref_mut().filter(|_| energies),
+        );
+        self.element_dissipation = per_element;
+        let mut eval = assembled?;
         self.assemble_contact(state, step, u, residual, tangent, &mut eval);
         if let Some(ff) = step.face_forces {
             for (i, f) in ff.iter().enumerate() {

@@ -9,5 +9,6 @@ pub mod closed_form;
 pub mod contact_patch;
 pub mod friction;
 pub mod spectral;
+pub mod vtk;
 
 pub use contact_patch::{ContactPatch, ContactSummary};

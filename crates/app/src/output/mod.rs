@@ -4,6 +4,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+pub mod fields;
+pub mod report;
 mod summary;
 mod summary_file;
 
@@ -30,18 +32,20 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), AppError> {
 }
 
 /// Writes `contact_pressure.csv` and, after a slide, `history.csv` into `dir` (created if
-/// needed); `summary.json` is [`write_summary`]'s.
-pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), AppError> {
+/// needed) and returns their names; `summary.json` is [`write_summary`]'s.
+pub fn write_run(dir: &Path, result: &RunResult) -> Result<Vec<String>, AppError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let mut csv = String::from("x_um,pressure_mpa\n");
     for n in &result.contact_nodes {
         let _ = writeln!(csv, "{:.6},{:.8e}", n.position[0], n.pressure);
     }
     write_atomic(&dir.join("contact_pressure.csv"), &csv)?;
+    let mut written = vec!["contact_pressure.csv".to_string()];
     if !result.history.samples.is_empty() {
         write_history(dir, &result.history)?;
+        written.push("history.csv".into());
     }
-    Ok(())
+    Ok(written)
 }
 
 /// Writes `history.csv`: one line per recorded sliding step.

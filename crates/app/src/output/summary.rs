@@ -268,4 +268,14 @@ pub struct RunResult {
     pub contact_nodes: Vec<ContactNode>,
     /// Per-step record of the sliding (empty for an indentation).
     pub history: fe_core::SlidingHistory,
+    /// The contact face at the end of the indentation (empty when the run resumed a slide or
+    /// solved the steady state).
+    pub indentation_nodes: Vec<ContactNode>,
+    /// Where the surface is at the end (`y = s(x − shift) − lift` sampled over the cell's
+    /// period, µm) and at the end of the indentation.
+    pub surface_line: Vec<(f64, f64)>,
+    /// The surface at the end of the indentation (empty as `indentation_nodes`).
+    pub indentation_surface_line: Vec<(f64, f64)>,
+    /// Slide distance at which steady sliding starts (the end of the acceleration), µm.
+    pub steady_from_um: f64,
 }

@@ -77,6 +77,12 @@ impl Simulation {
                  mesh.contact_size_um or make the face uniform (mesh.coarse_size_um = mesh.contact_size_um)"
             );
         }
+        if let Some(dir) = self.fields_dir.as_deref() {
+            let period = self.model.surface.period();
+            let mut series = crate::output::fields::FieldSeries::new(dir, 0, period, 0.0, false);
+            let per_period: Vec<f64> = report.element_dissipation.iter().map(|d| d * period).collect();
+            series.snapshot(&self.model, &state, period / speed, &per_period)?;
+        }
         let m = &self.model;
         let contact = summarize(&nodes, m.mesh.width, m.surface.as_ref(), m.placement(state.shift));
         let period = m.surface.period();
@@ -135,8 +141,12 @@ impl Simulation {
         Ok((
             RunResult {
                 summary,
+                surface_line: super::surface_line(&self.model, &state),
                 contact_nodes: nodes,
                 history: Default::default(),
+                indentation_nodes: Vec::new(),
+                indentation_surface_line: Vec::new(),
+                steady_from_um: 0.0,
             },
             state,
         ))

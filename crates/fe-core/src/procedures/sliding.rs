@@ -154,6 +154,9 @@ pub trait SlideMonitor {
     /// The slide cannot go on: `report` is its record up to the last converged step (kept
     /// so that a failure loses nothing that was computed).
     fn failed(&mut self, _report: &SlidingReport) {}
+    /// A step was accepted: `state` is its committed configuration and `sample` its record
+    /// (for output written while sliding: field snapshots, progress).
+    fn accepted(&mut self, _model: &CellModel, _state: &CellState, _sample: &SlidingSample) {}
 }
 
 /// The monitor of a slide that runs to its end.
@@ -235,6 +238,7 @@ pub fn slide_monitored(
             monitor.failed(&run.report);
             return Err(e);
         }
+        monitor.accepted(run.model, &run.state, &run.sample);
         if accelerating && run.slid >= acc_distance - 1e-12 {
             run.report.steady_start = run.report.history.samples.len() - 1;
             run.steady_slid = run.slid;

@@ -137,28 +137,47 @@ impl Memory {
     /// each row across the seam, from the trial `S_iso`, `E` and the committed `M` of `state`
     /// (consistent after [`Memory::update`] and an evaluation at the same displacements).
     pub fn dissipation_force(&self, state: &CellState) -> f64 {
-        let per_row: Vec<f64> = (0..self.rows.len())
+        (0..self.rows.len())
             .into_par_iter()
-            .map(|r| {
-                let row = &self.rows[r];
-                let s = self.gather(state, r, slot::STRESS);
-                let strain = self.gather(state, r, slot::STRAIN);
-                let n = row.points.len();
-                let q = |k: usize, c: usize| {
-                    let (e, gp) = row.points[k];
-                    let m = state.history_committed[offset(state, e, gp) + slot::MEMORY + c];
-                    (1.0 - self.relaxed_fraction) * s[c][k] - m
-                };
-                let mut loop_work = 0.0;
-                for k in 0..n {
-                    let j = (k + 1) % n;
-                    for (c, weight) in [(0, 1.0), (1, 1.0), (2, 2.0)] {
-                        loop_work += weight * 0.5 * (q(k, c) + q(j, c)) * (strain[c][j] - strain[c][k]);
-                    }
-                }
-                row.thickness * loop_work
-            })
-            .collect();
-        per_row.iter().sum()
+            .map(|r| self.row_segments(state, r).map(|(_, _, w)| w).sum::<f64>())
+            .collect::<Vec<f64>>()
+            .iter()
+            .sum()
+    }
+
+    /// [`Memory::dissipation_force`] split over `elements` elements (µm·MPa per unit slide):
+    /// each row segment's work goes half to the element of each of its end points. Over one
+    /// period `λ` of slide an element dissipates `λ` times its share.
+    pub fn dissipation_by_element(&self, state: &CellState, elements: usize) -> Vec<f64> {
+        let mut out = vec![0.0; elements];
+        for r in 0..self.rows.len() {
+            for (a, b, w) in self.row_segments(state, r) {
+                out[a] += 0.5 * w;
+                out[b] += 0.5 * w;
+            }
+        }
+        out
+    }
+
+    /// Row `r`'s segments `k → k + 1` (closed across the seam) with the elements of their end
+    /// points and their work `t (Q_k + Q_j)/2 : (E_j − E_k)`.
+    fn row_segments<'a>(&'a self, state: &'a CellState, r: usize) -> impl Iterator<Item = (usize, usize, f64)> + 'a {
+        let row = &self.rows[r];
+        let s = self.gather(state, r, slot::STRESS);
+        let strain = self.gather(state, r, slot::STRAIN);
+        let n = row.points.len();
+        let q = move |k: usize, c: usize| {
+            let (e, gp) = row.points[k];
+            let m = state.history_committed[offset(state, e, gp) + slot::MEMORY + c];
+            (1.0 - self.relaxed_fraction) * s[c][k] - m
+        };
+        (0..n).map(move |k| {
+            let j = (k + 1) % n;
+            let work: f64 = [(0, 1.0), (1, 1.0), (2, 2.0)]
+                .iter()
+                .map(|&(c, weight)| weight * 0.5 * (q(k, c) + q(j, c)) * (strain[c][j] - strain[c][k]))
+                .sum();
+            (row.points[k].0, row.points[j].0, row.thickness * work)
+        })
     }
 }

@@ -112,6 +112,9 @@ pub struct SteadyReport {
     pub dissipation_force: f64,
     /// The Coulomb interface's slip work per unit slide, µm·MPa (0 when frictionless).
     pub interface_dissipation_force: f64,
+    /// The branches' dissipation per unit slide of each element, µm·MPa (sums to
+    /// `dissipation_force`).
+    pub element_dissipation: Vec<f64>,
     /// Newton iterations.
     pub iterations: usize,
     /// GMRES iterations in all.
@@ -299,6 +302,9 @@ impl<'m> SteadyCell<'m> {
         report.contact_force = ev.contact_force;
         report.mu_force = -ev.contact_force[0] / ev.contact_force[1];
         report.dissipation_force = self.memory.dissipation_force(&state);
+        report.element_dissipation = self
+            .memory
+            .dissipation_by_element(&state, self.model.mesh.elements.len());
         let at = gauged(self.model, &step, &u);
         report.interface_dissipation_force = interface_dissipation(self.model, &state, &at, &u);
         report.mu_energy = (report.dissipation_force + report.interface_dissipation_force) / ev.contact_force[1];
