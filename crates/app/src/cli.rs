@@ -16,7 +16,18 @@ use material::prony_fit::FitTarget;
 /// RON files (see README.md, "Scene file"); every key except `surface` and `material` has a
 /// default. Units: µm, MPa, s, mm/s, °C.
 #[derive(Parser)]
-#[command(name = "hysfric", version, about, long_about)]
+#[command(
+    name = "hysfric",
+    version,
+    about,
+    long_about,
+    after_help = "A first tour:
+  hysfric run                          # default scene: sine A, 40-term EPDM, 25 °C, 10 mm/s
+  hysfric example sine --out my.ron    # a commented starter scene to edit
+  hysfric run my.ron --out out/my      # results, report.html, plots and ParaView files in out/my
+  hysfric sweep scenes/paper --jobs 2  # the study's scenes, with a table and µ(T)
+Each subcommand's --help shows its own examples."
+)]
 pub struct Cli {
     /// Log progress (-v: info, -vv: every sliding step with its force, contact and top
     /// displacement, and every Newton iteration) to stderr.
@@ -39,24 +50,41 @@ pub enum Command {
     /// Writes DIR/summary.json and DIR/contact_pressure.csv and prints a short summary.
     /// Ctrl-C or SIGTERM while sliding writes DIR/checkpoint.bin at the end of the step and
     /// stops (exit code 130); `hysfric run SCENE --resume DIR` continues it to the same result.
+    #[command(after_help = "Examples:
+  hysfric run                                    # the built-in default scene into out/default/
+  hysfric run scenes/paper/A_25C_joint40.ron --out out/a25
+  hysfric run my.ron --set temperature_c=-35 --set mesh.contact_size_um=0.5
+  hysfric run my.ron --set procedure=SteadyState  # the steady state in the surface frame
+  hysfric run my.ron --resume out/my             # continue a run stopped by Ctrl-C or a kill
+Open DIR/report.html for the results with plots, DIR/run.pvd in ParaView for the fields.")]
     Run(RunArgs),
     /// Validate a scene and print the model it would build (DOFs, elements, surface, material).
+    #[command(after_help = "Examples:
+  hysfric check scenes/paper/AB_25C_joint40.ron
+  hysfric check my.ron --tangent                 # finite-difference check of the tangent")]
     Check(CheckArgs),
     /// Write a material's master curves (E', E'', tan δ vs frequency) at several temperatures.
     ///
     /// Writes DIR/curves.csv (temperature_C,frequency_Hz,storage_MPa,loss_MPa,tan_delta) on a
     /// log grid 1e-8…1e16 Hz and DIR/curves.svg with 100 Hz and 900 Hz marked.
+    #[command(after_help = "Example:
+  hysfric curves materials/epdm_joint40.ron --temps -50,25,150 --out out/curves")]
     Curves(CurvesArgs),
     /// Fit a Prony series to DMTA data (isotherms or a master curve) and write a material file.
     ///
     /// Isotherms (temperature_C,frequency_Hz,storage_MPa,loss_MPa) are shifted into a master
     /// curve at --tref and a WLF law is fitted; a master curve (frequency_Hz,storage_MPa,loss_MPa)
     /// is taken as it is. Writes MATERIAL.ron, MATERIAL.fit.md (the report) and MATERIAL.fit.svg.
+    #[command(after_help = "Examples:
+  hysfric fit data/epdm_isotherms.csv --tref -45 --terms 40 --target both --out my/epdm40.ron
+  hysfric fit data/epdm_master_m45C.csv --tref -45 --terms 10 --target storage")]
     Fit(FitArgs),
     /// Friction master curves µ(v, T) with the spectral (half-plane, small-strain) estimator.
     ///
     /// Writes DIR/mu_curves.csv (temperature_C,speed_mm_s,mu,contact_fraction,penetration_um,wall_s)
     /// and DIR/mu_curves.svg.
+    #[command(after_help = "Example:
+  hysfric spectral scenes/paper/A_25C_joint40.ron --speeds 1e-3..1e2 --count 30 --temps -50,25,150")]
     Spectral(SpectralArgs),
     /// Run many scenes as one study, here (in parallel) or as a SLURM job array.
     ///
@@ -70,10 +98,15 @@ pub enum Command {
     /// is written beside the manifest, and submitted with --submit. `--collect DIR` builds
     /// the same table from whatever has finished and lists the failed and missing tasks;
     /// `--resubmit` submits only those.
-    ///
-    /// Example: hysfric sweep scenes/paper --set mesh.contact_size_um=1.0 --slurm /shared/study --array-limit 8 --submit
+    #[command(after_help = "Examples:
+  hysfric sweep scenes/paper --jobs 2 --out out/paper       # here; rerun to finish what is missing
+  hysfric sweep scenes/paper --set mesh.contact_size_um=1.0 --slurm /shared/study --array-limit 8 --submit
+  hysfric sweep --collect /shared/study --resubmit          # table so far; resubmit failed and lost tasks
+OUT/report.html links every run's report; OUT/mu_temperature.svg plots µ(T) beside the study's Table 3.")]
     Sweep(SweepArgs),
     /// Time a scene: run it several times and print the median time and its split.
+    #[command(after_help = "Example:
+  hysfric bench --repeat 3 --set mesh.contact_size_um=0.5")]
     Bench(BenchArgs),
     /// µ(v) or µ(T) of a scene with the steady-state procedure, by continuation.
     ///
@@ -81,10 +114,14 @@ pub enum Command {
     /// solve starts from the previous point's converged state. Writes DIR/steady_curve.csv
     /// (speed_mm_s or temperature_C, mu_force, mu_energy, contact_fraction, iterations,
     /// linear_iterations, continued, wall_s).
+    #[command(after_help = "Examples:
+  hysfric steady-curve scenes/paper/A_25C_joint40.ron --speeds 0.1,1,10,100
+  hysfric steady-curve scenes/paper/A_25C_joint40.ron --temperatures -50,-35,0,25,150")]
     SteadyCurve(SteadyCurveArgs),
     /// Write a commented starter scene (and the files it refers to); without NAME, list them.
-    ///
-    /// Example: hysfric example fit --out my/fit.ron && hysfric run my/fit.ron
+    #[command(after_help = "Examples:
+  hysfric example                                  # the list
+  hysfric example fit --out my/fit.ron && hysfric run my/fit.ron")]
     Example(ExampleArgs),
 }
 
@@ -366,4 +403,39 @@ pub struct BenchArgs {
     /// Override a scene key (as for `run`).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub overrides: Vec<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::*;
+
+    /// Every example in the help texts parses (flags and values as the parser reads them), and
+    /// every subcommand shows at least one.
+    #[test]
+    fn every_help_example_parses() {
+        let top = Cli::command();
+        let mut helps = vec![("hysfric".to_string(), top.get_after_help().map(|h| h.to_string()))];
+        for sub in top.get_subcommands() {
+            helps.push((sub.get_name().to_string(), sub.get_after_help().map(|h| h.to_string())));
+        }
+        let mut count = 0;
+        for (name, help) in helps {
+            let help = help.unwrap_or_else(|| panic!("`{name} --help` shows no example"));
+            let mut own = 0;
+            for line in help.lines().filter(|l| l.trim_start().starts_with("hysfric ")) {
+                for command in line.split('#').next().unwrap_or("").split("&&") {
+                    let args: Vec<&str> = command.split_whitespace().collect();
+                    if let Err(e) = Cli::try_parse_from(&args) {
+                        panic!("the example `{}` of {name} does not parse: {e}", args.join(" "));
+                    }
+                    own += 1;
+                }
+            }
+            assert!(own > 0, "`{name} --help` shows no example");
+            count += own;
+        }
+        assert!(count >= 20, "{count} examples");
+    }
 }

@@ -19,7 +19,7 @@ pub enum Outcome {
     /// A finite-element run.
     FiniteElement(Box<RunResult>, Vec<String>),
     /// A spectral steady-sliding solve.
-    Spectral(SpectralSummary),
+    Spectral(SpectralSummary, Vec<String>),
 }
 
 /// Runs `scene` with its estimator and writes the results into `dir`: `summary.json` (the
@@ -85,7 +85,7 @@ pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, Ap
 
 /// The files a run writes (a fresh run removes them first, so that no earlier run's file is
 /// left beside the new results; other files in the directory are not touched).
-pub const OUTPUTS: [&str; 11] = [
+pub const OUTPUTS: [&str; 12] = [
     "summary.json",
     "contact_pressure.csv",
     "history.csv",
@@ -95,6 +95,7 @@ pub const OUTPUTS: [&str; 11] = [
     "mu_history.svg",
     "contact_pressure.svg",
     "deformed_face.svg",
+    "deformed_profile.svg",
     "report.md",
     "report.html",
 ];
@@ -146,8 +147,19 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
     let done = Provenance::complete(&keep.scene_hash);
     if let EstimatorSpec::Spectral { points } = scene.estimator {
         let summary = spectral_cmd::run(scene, points, dir)?;
+        let plots: Vec<(String, String)> = spectral_cmd::SPECTRAL_PLOTS
+            .iter()
+            .filter_map(|n| Some((n.to_string(), std::fs::read_to_string(dir.join(n)).ok()?)))
+            .collect();
+        let mut written: Vec<String> = ["summary.json", "contact_pressure.csv", "deformed_profile.csv"]
+            .into_iter()
+            .map(String::from)
+            .collect();
+        written.extend(plots.iter().map(|(n, _)| n.clone()));
+        written.extend(["report.md".to_string(), "report.html".to_string()]);
+        crate::output::report::write_spectral(dir, scene, &summary, &plots, &written)?;
         write_summary(dir, &done, Some(&summary), scene)?;
-        return Ok(Outcome::Spectral(summary));
+        return Ok(Outcome::Spectral(summary, written));
     }
     let mut simulation = Simulation::new(scene.clone())?;
     if scene.output.vtk {
@@ -216,17 +228,13 @@ impl Outcome {
     pub fn report(&self, dir: &Path) -> String {
         let mut out = String::new();
         match self {
-            Outcome::Spectral(r) => {
+            Outcome::Spectral(r, written) => {
                 let _ = writeln!(
                     out,
                     "spectral  µ = {:.5e}, contact fraction {:.4}, penetration {:.4} µm, max pressure {:.4} MPa ({} points, {} active-set iterations, {:.3} s)",
                     r.mu_spectral, r.contact_fraction, r.penetration_um, r.max_pressure_mpa, r.points, r.active_set_iterations, r.wall_s
                 );
-                let _ = writeln!(
-                    out,
-                    "written   {}/summary.json, contact_pressure.csv, deformed_profile.csv",
-                    dir.display()
-                );
+                let _ = writeln!(out, "written   {}/{}", dir.display(), written.join(", "));
             }
             Outcome::FiniteElement(result, written) => {
                 out.push_str(&human_summary(result));

@@ -49,6 +49,9 @@ pub struct SlideProgress {
     expected_um: f64,
     started: Instant,
     last_period: i64,
+    /// The previous step's slide and µ, and ∫ µ ds over the current period.
+    previous: Option<(f64, f64)>,
+    period_integral: f64,
 }
 
 impl SlideProgress {
@@ -58,7 +61,7 @@ impl SlideProgress {
         let mode = mode();
         let bar = (mode == Mode::Bar).then(|| {
             let bar = ProgressBar::with_draw_target(Some(micro(expected_um)), ProgressDrawTarget::stderr());
-            let style = ProgressStyle::with_template("{prefix:>9} [{bar:30}] {msg} · {elapsed} (ETA {eta})")
+            let style = ProgressStyle::with_template("{prefix} [{bar:20}] {msg} {elapsed}, ETA {eta}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> ");
             bar.set_style(style);
@@ -77,6 +80,8 @@ impl SlideProgress {
             expected_um,
             started: Instant::now(),
             last_period: -1,
+            previous: None,
+            period_integral: 0.0,
         }
     }
 
@@ -99,19 +104,28 @@ impl SlideProgress {
                 bar.set_length(micro(self.expected_um));
             }
             bar.set_position(micro(sample.slide_um));
-            bar.set_message(format!("{phase}, µ {mu:.5}, slid {:.1} µm", sample.slide_um));
+            bar.set_message(format!("{phase}, µ now {mu:.4}, {:.0} µm", sample.slide_um));
         }
-        if self.lines && period > self.last_period && period > 0 {
-            // A period has just been completed.
-            eprintln!(
-                "progress  sliding: {} period{} done, µ {mu:.5}, slid {:.1} µm, {:.1} s",
-                period,
-                if period == 1 { "" } else { "s" },
-                sample.slide_um,
-                self.started.elapsed().as_secs_f64()
-            );
+        if let Some((slide, previous_mu)) = self.previous {
+            if slide >= self.steady_from_um - 1e-9 {
+                self.period_integral += 0.5 * (previous_mu + mu) * (sample.slide_um - slide);
+            }
         }
-        self.last_period = self.last_period.max(period);
+        self.previous = Some((sample.slide_um, mu));
+        let ended = ((sample.slide_um - self.steady_from_um) / self.period_um + 1e-9).floor() as i64;
+        if ended > self.last_period.max(0) && sample.slide_um >= self.steady_from_um {
+            // A period has just been completed: its mean µ, as µ_force averages it.
+            if self.lines {
+                eprintln!(
+                    "progress  sliding: period {ended} done, mean µ {:.5}, slid {:.1} µm, {:.1} s",
+                    self.period_integral / self.period_um,
+                    sample.slide_um,
+                    self.started.elapsed().as_secs_f64()
+                );
+            }
+            self.period_integral = 0.0;
+        }
+        self.last_period = self.last_period.max(period).max(ended);
     }
 }
 

@@ -149,7 +149,55 @@ pub fn run(scene: &Scene, points: usize, dir: &Path) -> Result<SpectralSummary, 
     }
     write_atomic(&dir.join("contact_pressure.csv"), &p)?;
     write_atomic(&dir.join("deformed_profile.csv"), &d)?;
+    for (name, figure) in spectral_plots(&sol, &summary) {
+        write_atomic(&dir.join(name), &crate::plots::render(&figure))?;
+    }
     Ok(summary)
+}
+
+/// The plots a spectral run writes: `contact_pressure.svg` and `deformed_profile.svg`.
+pub const SPECTRAL_PLOTS: [&str; 2] = ["contact_pressure.svg", "deformed_profile.svg"];
+
+fn spectral_plots(
+    sol: &postproc::spectral::SpectralSolution,
+    s: &SpectralSummary,
+) -> [(&'static str, crate::plots::Figure); 2] {
+    use crate::plots::{Figure, Panel, Series};
+    let xy = |y: &[f64]| sol.x.iter().copied().zip(y.iter().copied()).collect::<Vec<_>>();
+    let figure = |title: String, y_label: &str, series: Vec<Series>| Figure {
+        title,
+        x_label: "x (µm)".into(),
+        panels: vec![Panel {
+            y_label: y_label.into(),
+            series,
+            ..Panel::default()
+        }],
+        ..Figure::default()
+    };
+    [
+        (
+            SPECTRAL_PLOTS[0],
+            figure(
+                format!(
+                    "spectral contact pressure at {} mm/s, {} °C (µ = {:.5})",
+                    s.speed_mm_s, s.temperature_c, s.mu_spectral
+                ),
+                "contact pressure (MPa)",
+                vec![Series::line("pressure", xy(&sol.pressure))],
+            ),
+        ),
+        (
+            SPECTRAL_PLOTS[1],
+            figure(
+                "rubber surface and rigid profile (small strain)".into(),
+                "y (µm)",
+                vec![
+                    Series::line("rubber surface", xy(&sol.surface_height)),
+                    Series::dashed("rigid profile", xy(&sol.profile)),
+                ],
+            ),
+        ),
+    ]
 }
 
 /// µ(v, T) on log-spaced speeds (mm/s), in parallel over temperatures; CSV + SVG into `dir`.

@@ -418,6 +418,14 @@ fn sweep_runs_scenes_resumably_and_tabulates() {
     assert!(table.contains("| steps a contact |"), "{table}");
     let csv = std::fs::read_to_string(dir.path().join("sw/table.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5);
+    // One report over the sweep, linking each run's own report.
+    let report = std::fs::read_to_string(dir.path().join("sw/report.html")).unwrap();
+    assert!(report.contains("<a href=\"a/report.html\">a</a>"), "{report}");
+    assert!(report.contains("<td>2.063e-3</td>"), "{report}");
+    assert!(!report.contains("href=\"c/report.html\""), "a failed run has no report");
+    let run_report = std::fs::read_to_string(dir.path().join("sw/a/report.html")).unwrap();
+    assert!(run_report.contains("spectral µ 0.00206"), "{run_report}");
+    assert_eq!(run_report.matches("<svg").count(), 2);
     // The failure is recorded where the scene's result would be, with the scene's hash.
     let c: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("sw/c/summary.json")).unwrap()).unwrap();

@@ -238,8 +238,27 @@ fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
-/// Writes `report.md` and `report.html` into `dir`: `scene` is the resolved scene, `plots`
-/// the (file name, SVG text) of the run's plots, `written` the run's other files.
+/// A report's content, whatever ran.
+pub struct Report<'a> {
+    /// The title's result line.
+    pub headline: String,
+    /// One line under it (the surface).
+    pub subtitle: String,
+    /// What a reader must know first.
+    pub warnings: Vec<String>,
+    /// Titled tables of (label, value).
+    pub sections: Vec<(&'static str, Vec<Row>)>,
+    /// The plots: file name and SVG text.
+    pub plots: &'a [(String, String)],
+    /// Every file of the run.
+    pub written: &'a [String],
+    /// The resolved scene as RON.
+    pub scene: String,
+}
+
+/// Writes `report.md` and `report.html` of a finite-element run into `dir`: `scene` is the
+/// resolved scene, `plots` the (file name, SVG text) of the run's plots, `written` the run's
+/// files.
 pub fn write(
     dir: &Path,
     scene: &Scene,
@@ -248,7 +267,6 @@ pub fn write(
     written: &[String],
 ) -> Result<(), AppError> {
     let s = &result.summary;
-    let scene_text = scene.canonical_ron()?;
     let headline = match (&s.sliding, &s.steady_state) {
         (Some(sl), _) => format!("µ_force {:.5}, µ_energy {:.5}", sl.mu_force, sl.mu_energy),
         (None, Some(st)) => format!(
@@ -260,18 +278,107 @@ pub fn write(
             s.contact_fraction, s.penetration_um
         ),
     };
-    let warnings = warnings(s);
-    let sections = sections(s);
+    write_report(
+        dir,
+        &Report {
+            headline,
+            subtitle: s.model.surface.clone(),
+            warnings: warnings(s),
+            sections: sections(s),
+            plots,
+            written,
+            scene: scene.canonical_ron()?,
+        },
+    )
+}
 
-    let mut md = format!("# hysfric run: {headline}\n\n{}\n\n", s.model.surface);
+/// Writes `report.md` and `report.html` of a spectral (small-strain half-plane) run.
+pub fn write_spectral(
+    dir: &Path,
+    scene: &Scene,
+    s: &crate::spectral_cmd::SpectralSummary,
+    plots: &[(String, String)],
+    written: &[String],
+) -> Result<(), AppError> {
+    let r = |k: &str, v: String| (k.to_string(), v);
+    let sections = vec![
+        (
+            "Results",
+            vec![
+                r("µ (spectral, hysteretic)", format!("{:.5}", s.mu_spectral)),
+                r("contact fraction", format!("{:.4}", s.contact_fraction)),
+                r("penetration depth h", format!("{:.4} µm", s.penetration_um)),
+                r(
+                    "mean / max contact pressure",
+                    format!("{:.4} / {:.4} MPa", s.mean_pressure_mpa, s.max_pressure_mpa),
+                ),
+                r(
+                    "µ0 (semi-analytical scaling, ×k³ unknown; ranks only)",
+                    format!("{:.5}", s.mu_semi_analytical),
+                ),
+                r(
+                    "E', tan δ at v/λ",
+                    format!(
+                        "{:.4} MPa, {:.4} at {:.4} Hz",
+                        s.storage_at_excitation_mpa, s.tan_delta_at_excitation, s.excitation_hz
+                    ),
+                ),
+            ],
+        ),
+        (
+            "Model",
+            vec![
+                r("estimator", s.estimator.clone()),
+                r("points", s.points.to_string()),
+                r(
+                    "speed, temperature",
+                    format!("{} mm/s, {} °C", s.speed_mm_s, s.temperature_c),
+                ),
+            ],
+        ),
+        (
+            "Convergence",
+            vec![
+                r("active-set iterations", s.active_set_iterations.to_string()),
+                r("linear iterations", s.linear_iterations.to_string()),
+            ],
+        ),
+        ("Time", vec![r("wall time", format!("{:.3} s", s.wall_s))]),
+    ];
+    write_report(
+        dir,
+        &Report {
+            headline: format!("spectral µ {:.5}", s.mu_spectral),
+            subtitle: s.estimator.clone(),
+            warnings: Vec::new(),
+            sections,
+            plots,
+            written,
+            scene: scene.canonical_ron()?,
+        },
+    )
+}
+
+/// Writes `report.md` (plots linked) and the self-contained `report.html` (plots inlined).
+pub fn write_report(dir: &Path, report: &Report) -> Result<(), AppError> {
+    let Report {
+        headline,
+        subtitle,
+        warnings,
+        sections,
+        plots,
+        written,
+        scene: scene_text,
+    } = report;
+    let mut md = format!("# hysfric run: {headline}\n\n{subtitle}\n\n");
     if !warnings.is_empty() {
         md.push_str("## Warnings\n\n");
-        for w in &warnings {
+        for w in warnings {
             let _ = writeln!(md, "- {w}");
         }
         md.push('\n');
     }
-    for (title, rows) in &sections {
+    for (title, rows) in sections {
         let _ = writeln!(md, "## {title}\n\n| | |\n|---|---|");
         for (k, v) in rows {
             let _ = writeln!(md, "| {k} | {} |", v.replace('|', "/"));
@@ -279,7 +386,7 @@ pub fn write(
         md.push('\n');
     }
     md.push_str("## Plots\n\n");
-    for (name, _) in plots {
+    for (name, _) in plots.iter() {
         let _ = writeln!(md, "![{name}]({name})\n");
     }
     let _ = writeln!(md, "## Files\n\n{}\n", written.join(", "));
@@ -299,17 +406,17 @@ pub fn write(
     let _ = writeln!(
         html,
         "<h1>hysfric run: {}</h1>\n<p>{}</p>",
-        escape(&headline),
-        escape(&s.model.surface)
+        escape(headline),
+        escape(subtitle)
     );
     if !warnings.is_empty() {
         html.push_str("<div class=\"warn\"><h2>Warnings</h2><ul>");
-        for w in &warnings {
+        for w in warnings {
             let _ = write!(html, "<li>{}</li>", escape(w));
         }
         html.push_str("</ul></div>\n");
     }
-    for (title, rows) in &sections {
+    for (title, rows) in sections {
         let _ = writeln!(html, "<h2>{title}</h2><table>");
         for (k, v) in rows {
             let _ = writeln!(html, "<tr><td>{}</td><td>{}</td></tr>", escape(k), escape(v));
@@ -317,7 +424,7 @@ pub fn write(
         html.push_str("</table>\n");
     }
     html.push_str("<h2>Plots</h2>\n");
-    for (name, svg) in plots {
+    for (name, svg) in plots.iter() {
         let body = svg.find("<svg").map_or(svg.as_str(), |i| &svg[i..]);
         let _ = writeln!(
             html,
@@ -328,7 +435,7 @@ pub fn write(
     let _ = writeln!(
         html,
         "<h2>Scene (resolved: every default applied)</h2><pre>{}</pre>",
-        escape(&scene_text)
+        escape(scene_text)
     );
     html.push_str("</body></html>\n");
     write_atomic(&dir.join("report.html"), &html)

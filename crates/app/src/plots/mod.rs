@@ -183,11 +183,12 @@ fn range(values: impl Iterator<Item = f64>, margin: f64) -> Option<(f64, f64)> {
 
 fn tick_label(v: f64, log: bool) -> String {
     if log {
+        // Decades only: the grid lines between them stay unlabelled.
         let k = v.round();
         if (v - k).abs() < 1e-6 {
             format!("1e{}", k as i64)
         } else {
-            format!("{:.2e}", 10f64.powf(v))
+            String::new()
         }
     } else if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
         format!("{v:.1e}")
@@ -265,15 +266,17 @@ where
                     )
                 });
         }
-        for (x, label) in &figure.markers {
+        for (m, (x, label)) in figure.markers.iter().enumerate() {
             let Some(x) = axis_value(*x, log_x) else { continue };
+            // Neighbouring markers' labels alternate in height so that they do not overlap.
+            let label_y = y1 - (m % 2) as f64 * 0.06 * (y1 - y0);
             chart
                 .draw_series(LineSeries::new([(x, y0), (x, y1)], BLACK.mix(0.4)))
                 .map_err(e)?;
             chart
                 .draw_series(std::iter::once(Text::new(
                     label.clone(),
-                    (x, y1),
+                    (x, label_y),
                     ("sans-serif", 11).into_font().color(&BLACK.mix(0.7)),
                 )))
                 .map_err(e)?;
@@ -297,8 +300,14 @@ where
                     .map_err(e)?,
             };
             if !s.label.is_empty() {
-                anno.label(s.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                // A dot for points, a line for lines (one element type for both).
+                let points = s.style == Style::Points;
+                anno.label(s.label.as_str()).legend(move |(x, y)| {
+                    let line = if points { vec![] } else { vec![(0, 0), (20, 0)] };
+                    EmptyElement::at((x, y))
+                        + Circle::new((10, 0), if points { 4 } else { 0 }, color.filled())
+                        + PathElement::new(line, color.stroke_width(2))
+                });
             }
         }
         chart

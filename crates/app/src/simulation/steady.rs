@@ -25,14 +25,12 @@ impl Simulation {
         let settings = steady_settings(&self.scene);
         let pressure = self.scene.loading.pressure_mpa;
         let mut progress = |it: &SteadyIteration| {
-            tracing::info!(
+            let line = format!(
                 "steady state: iteration {:>2}, residual {:.2e}, µ_force {:.6} ({} GMRES iterations, step {:.3})",
-                it.iteration,
-                it.relative_residual,
-                it.mu_force,
-                it.linear_iterations,
-                it.step_length
+                it.iteration, it.relative_residual, it.mu_force, it.linear_iterations, it.step_length
             );
+            tracing::debug!("{line}");
+            crate::progress::note(&line);
         };
         let mut placement = if self.model.mesh.is_uniform() {
             FacePlacement::Uniform

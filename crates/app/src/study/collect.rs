@@ -4,6 +4,9 @@
 //! energy balance error and the steps in which the rubber crosses a contact.
 
 use std::fmt::Write as _;
+
+use crate::plots::render;
+use crate::plots::sweep::{mu_temperature, SweepPoint};
 use std::path::Path;
 
 use crate::error::AppError;
@@ -69,6 +72,8 @@ pub fn collect(manifest: &Manifest, dir: &Path) -> Result<Collection, AppError> 
     let mut csv = String::from("scene,mu_force,mu_energy,mu_semi_analytical,penetration_um,contact_fraction,storage_at_excitation_mpa,tan_delta_at_excitation,steady,energy_balance_error,steps_per_contact,status\n");
     let mut failed = Vec::new();
     let mut missing = Vec::new();
+    let mut points = Vec::new();
+    let mut runs = Vec::new();
     for task in &manifest.tasks {
         let state = task_state(dir, task);
         let status = match &state {
@@ -88,6 +93,19 @@ pub fn collect(manifest: &Manifest, dir: &Path) -> Result<Collection, AppError> 
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .unwrap_or(serde_json::Value::Null);
         let cells = row(&summary);
+        let mu = summary
+            .get("mu_force")
+            .or_else(|| summary.get("mu_spectral"))
+            .and_then(|m| m.as_f64());
+        let temperature = summary.pointer("/scene/temperature_c").and_then(|t| t.as_f64());
+        if let (Some(mu), Some(temperature_c)) = (mu, temperature) {
+            points.push(SweepPoint {
+                name: task.name.clone(),
+                temperature_c,
+                mu,
+            });
+        }
+        runs.push((task.name.clone(), cells.clone(), status.clone()));
         let _ = writeln!(
             md,
             "| {} | {} | {status} |",
@@ -98,12 +116,76 @@ pub fn collect(manifest: &Manifest, dir: &Path) -> Result<Collection, AppError> 
     }
     write_atomic(&dir.join("table.md"), &md)?;
     write_atomic(&dir.join("table.csv"), &csv)?;
+    let plot = mu_temperature(&points).map(|f| render(&f));
+    if let Some(svg) = &plot {
+        write_atomic(&dir.join("mu_temperature.svg"), svg)?;
+    }
+    write_atomic(&dir.join("report.html"), &sweep_report(dir, &runs, plot.as_deref()))?;
     Ok(Collection {
         table: md,
         failed,
         missing,
         tasks: manifest.tasks.len(),
     })
+}
+
+const COLUMNS: [&str; 10] = [
+    "µ_force",
+    "µ_energy",
+    "µ0",
+    "h (µm)",
+    "contact fraction",
+    "E' at v/λ (MPa)",
+    "tan δ at v/λ",
+    "steady",
+    "balance error",
+    "steps a contact",
+];
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The sweep's `report.html`: the µ(T) plot (when there is one) and the table, each task's
+/// name linking to its own `report.html` when it has one.
+fn sweep_report(dir: &Path, runs: &[(String, Vec<String>, String)], plot: Option<&str>) -> String {
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hysfric sweep</title>\n<style>\
+         body{font-family:sans-serif;margin:2em;color:#222}table{border-collapse:collapse}\
+         td,th{border-bottom:1px solid #ddd;padding:3px 8px;text-align:right}td:first-child,th:first-child{text-align:left}\
+         .bad{color:#b00}</style></head><body>\n",
+    );
+    let _ = writeln!(html, "<h1>hysfric sweep: {} scenes</h1>", runs.len());
+    if let Some(svg) = plot {
+        let body = svg.find("<svg").map_or(svg, |i| &svg[i..]);
+        let _ = writeln!(
+            html,
+            "<figure>{body}<figcaption>µ against temperature; points: the study's Table 3</figcaption></figure>"
+        );
+    }
+    html.push_str("<table><tr><th>scene</th>");
+    for c in COLUMNS {
+        let _ = write!(html, "<th>{}</th>", escape(c));
+    }
+    html.push_str("<th>status</th></tr>\n");
+    for (name, cells, status) in runs {
+        let link = if dir.join(name).join("report.html").exists() {
+            format!("<a href=\"{0}/report.html\">{1}</a>", escape(name), escape(name))
+        } else {
+            escape(name)
+        };
+        let _ = write!(html, "<tr><td>{link}</td>");
+        for c in cells {
+            let _ = write!(html, "<td>{}</td>", escape(c));
+        }
+        let class = if status == "ok" { "" } else { " class=\"bad\"" };
+        let _ = writeln!(html, "<td{class}>{}</td></tr>", escape(status));
+    }
+    html.push_str("</table></body></html>\n");
+    html
 }
 
 /// The table's cells of one summary (dashes for what it lacks).
