@@ -179,7 +179,7 @@ fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
 /// edges strained tens of %) under the 40-term joint-fit EPDM at 25 °C and 1 MPa, the shipped
 /// scene as it is (mesh 0.25 µm, 0.12 µm steps). The whole-run energy balance closes within
 /// 0.5 % and µ_energy meets µ_force within 3 % (1.4 % of the 1.5 % is the cell's creep rise:
-/// the top load's negative work, README). With the small-strain rate |dev Q|²/(2Gτ) booked as
+/// the top load's negative work, docs/paper-study.md). With the small-strain rate |dev Q|²/(2Gτ) booked as
 /// the dissipation (DESIGN §2) this run's balance was −1.29 %.
 #[test]
 fn finite_strain_viscoelastic_sliding_balances_energy() {

@@ -13,7 +13,7 @@ use material::prony_fit::FitTarget;
 /// hysfric — finite-element prediction of the hysteretic part of rubber friction.
 ///
 /// A 2D plane-strain periodic cell of rubber is pressed onto a rigid rough surface. Scenes are
-/// RON files (see README.md, "Scene file"); every key except `surface` and `material` has a
+/// RON files (see docs/usage.md); every key except `surface` and `material` has a
 /// default. Units: µm, MPa, s, mm/s, °C.
 #[derive(Parser)]
 #[command(

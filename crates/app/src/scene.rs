@@ -161,10 +161,10 @@ pub struct Loading {
     /// Duration of the linear speed ramp to `speed_mm_s`, s. Default: the study's 0.2 s, but
     /// sliding at most one surface period (`min(0.2, 2λ/v)`); a value given is used as is
     /// (the study's full 0.2 s lets the memory of the indentation fade before the constant
-    /// speed, see the README).
+    /// speed, see docs/paper-study.md, "The protocol's memory").
     pub acceleration_time_s: Option<f64>,
     /// Surface displacement per step, µm (default: the shortest wavelength / 50, from the
-    /// convergence study in the README).
+    /// convergence study in docs/paper-study.md).
     pub slide_increment_um: Option<f64>,
     /// Most periods of constant-speed sliding (default 6).
     pub max_periods: usize,

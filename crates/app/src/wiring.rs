@@ -216,7 +216,7 @@ pub fn indentation_settings(scene: &Scene) -> IndentationSettings {
 /// The sliding settings of a scene on `surface`, with face nodes `face_spacing_um` (µm) apart;
 /// Newton as in [`indentation_settings`].
 ///
-/// The slide increment is `loading.slide_increment_um`, by default λ_min/50 (README:
+/// The slide increment is `loading.slide_increment_um`, by default λ_min/50 (docs/paper-study.md:
 /// convergence study), snapped to a whole number of face elements or a whole fraction of one
 /// ([`snapped_increment`]). The ramp (default `min(0.2 s, 2λ/v)`) is rounded so that it slides
 /// a whole number of increments: the constant-speed steps then keep the surface's phase

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::{default_stiffness, AugmentedLagrange, ContactError, Penalty};
 
 /// The penalty factor: a node's contact spring is 10 times the rubber's plane-strain modulus
-/// at the loading frequency. Measured (README, "Contact penalty"): the A+B cell at factor 100
+/// at the loading frequency. Measured (docs/paper-study.md, "Contact penalty"): the A+B cell at factor 100
 /// did not finish one period in 10 minutes (Newton lifts the face off its ripple contacts and
 /// cuts back to 0.01 µm steps), at 10 it runs in 3.5 minutes; µ changes by 0 % on A, 1 % on
 /// A+B and ≤ 1.5 % on B between 10 and 100, the largest penetration is 0.4 % of the depth.

@@ -23,7 +23,7 @@
 //! inverse of `E ↦ S_iso(E)`, which an isochoric `W` does not have, and the rate integral with
 //! the small-strain measure then overshoots the energy a closed strain cycle loses (its loop
 //! area `∮ Q_i : dE`) by 10–14 % at 30 % strain amplitude (tests/viscoelastic.rs) and by 3 %
-//! over the A+B sliding run at 1 MPa (README). The work form books every closed cycle's loop
+//! over the A+B sliding run at 1 MPa (docs/paper-study.md). The work form books every closed cycle's loop
 //! area exactly whatever the measure; only the split of an open path between stored and
 //! dissipated carries the measure's finite-strain error.
 

@@ -24,11 +24,9 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |j| j as usize,
     );
-    // Scenes run side by side: one bar each would overwrite the others; the sweep logs
-    // its tasks instead.
-    if crate::progress::mode() == crate::progress::Mode::Bar {
-        crate::progress::set_mode(crate::progress::Mode::Off);
-    }
+    // Scenes run side by side: their bars or lines would interleave unnamed; the sweep logs
+    // its tasks instead (-v).
+    crate::progress::set_mode(crate::progress::Mode::Off);
     let outcome = run_sweep(&files, &args.out, jobs, &args.overrides, args.retry_failed)?;
     print!("{}", outcome.collection.table);
     if outcome.count(Action::Interrupted) > 0 {

@@ -83,7 +83,7 @@ pub struct SlidingSummary {
     /// Steps in which a point of the rubber crosses a contact patch: the last period's mean
     /// patch width (contact fraction × period / patches at the end) over the slide increment
     /// actually used (`slide_increment_um`).
-    /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (README, "Slide
+    /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (docs/paper-study.md, "Slide
     /// increment and narrow contacts").
     pub steps_per_contact: f64,
 }

@@ -34,6 +34,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// How it is drawn.
     pub style: Style,
+    /// Colour index in the palette (default: the series' place in its panel), so that a
+    /// line and its reference points can share a colour.
+    pub color: Option<usize>,
 }
 
 impl Series {
@@ -43,7 +46,14 @@ impl Series {
             label: label.into(),
             points,
             style: Style::Line,
+            color: None,
         }
+    }
+
+    /// This series in palette colour `k`.
+    pub fn with_color(mut self, k: usize) -> Self {
+        self.color = Some(k);
+        self
     }
 
     /// A dashed line.
@@ -74,6 +84,9 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Shaded x ranges with a label (e.g. the steady window).
     pub spans: Vec<(f64, f64, String)>,
+    /// The y range (plotted values; default: the data's with a margin), e.g. with headroom
+    /// for the legend.
+    pub y_range: Option<(f64, f64)>,
 }
 
 /// A figure: a title, the shared x axis and its panels.
@@ -89,6 +102,20 @@ pub struct Figure {
     pub panels: Vec<Panel>,
     /// Vertical markers across every panel, with labels.
     pub markers: Vec<(f64, String)>,
+    /// Where the legends go.
+    pub legend: LegendAt,
+}
+
+/// Where a panel's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendAt {
+    /// Top right.
+    #[default]
+    UpperRight,
+    /// Top centre.
+    UpperMiddle,
+    /// Bottom right.
+    LowerRight,
 }
 
 /// One series per temperature: the items at temperature `t` (by `temperature`) as `(x, y)`.
@@ -117,6 +144,7 @@ pub fn log_x_plot(title: &str, x_label: &str, panels: &[Panel], markers: &[(f64,
         log_x: true,
         panels: panels.to_vec(),
         markers: markers.to_vec(),
+        legend: LegendAt::UpperRight,
     })
 }
 
@@ -225,7 +253,7 @@ where
             .flat_map(|s| s.points.iter())
             .filter(|q| axis_value(q.0, figure.log_x).is_some())
             .filter_map(|q| axis_value(q.1, panel.log_y));
-        let (y0, y1) = range(ys, 0.05).unwrap_or((0.0, 1.0));
+        let (y0, y1) = panel.y_range.or_else(|| range(ys, 0.05)).unwrap_or((0.0, 1.0));
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .margin_right(30)
@@ -282,7 +310,7 @@ where
                 .map_err(e)?;
         }
         for (i, s) in panel.series.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
+            let color = COLORS[s.color.unwrap_or(i) % COLORS.len()];
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()
@@ -314,7 +342,11 @@ where
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(match figure.legend {
+                LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
+                LegendAt::UpperMiddle => SeriesLabelPosition::UpperMiddle,
+                LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+            })
             .label_font(("sans-serif", 12))
             .draw()
             .map_err(e)?;
@@ -336,6 +368,7 @@ mod tests {
                 log_y: true,
                 series: vec![Series::line("25 °C", vec![(1.0, 10.0), (100.0, 20.0)])],
                 spans: vec![],
+                y_range: None,
             }],
             &[(10.0, "10 Hz".into())],
         );

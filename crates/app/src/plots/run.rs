@@ -80,8 +80,10 @@ pub fn mu_history(result: &RunResult, period_um: f64) -> Option<Figure> {
                 Series::points("period means", means),
             ],
             spans: vec![(window.0, window.1, "steady window (last period)".into())],
+            y_range: None,
         }],
         markers: vec![(time_at(result.steady_from_um), "end of acceleration".into())],
+        legend: super::LegendAt::UpperRight,
     })
 }
 
@@ -153,8 +155,10 @@ pub fn contact_pressure(result: &RunResult, mean_pressure_mpa: f64, period_um: f
             log_y: false,
             series,
             spans: Vec::new(),
+            y_range: None,
         }],
         markers: Vec::new(),
+        legend: super::LegendAt::UpperRight,
     }
 }
 
@@ -208,7 +212,9 @@ pub fn deformed_face(result: &RunResult, period_um: f64) -> Figure {
                 Series::dashed("rigid surface", surface),
             ],
             spans: Vec::new(),
+            y_range: None,
         }],
         markers: Vec::new(),
+        legend: super::LegendAt::UpperRight,
     }
 }

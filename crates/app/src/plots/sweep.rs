@@ -63,18 +63,26 @@ pub fn mu_temperature(points: &[SweepPoint]) -> Option<Figure> {
         return None;
     }
     let mut series = Vec::new();
-    for (name, mut v) in families {
+    for (k, (name, mut v)) in families.into_iter().enumerate() {
         v.sort_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((_, study)) = STUDY_TABLE_3.iter().find(|(f, _)| *f == name) {
-            series.push(Series::line(format!("{name} (hysfric)"), v));
-            series.push(Series::points(
-                format!("{name} (study, Table 3)"),
-                STUDY_TEMPERATURES.iter().copied().zip(study.iter().copied()).collect(),
-            ));
+            series.push(Series::line(format!("{name} (hysfric)"), v).with_color(k));
+            series.push(
+                Series::points(
+                    format!("{name} (study, Table 3)"),
+                    STUDY_TEMPERATURES.iter().copied().zip(study.iter().copied()).collect(),
+                )
+                .with_color(k),
+            );
         } else {
-            series.push(Series::line(name, v));
+            series.push(Series::line(name, v).with_color(k));
         }
     }
+    // Headroom above the highest point for the legend.
+    let top = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
     Some(Figure {
         title: "µ against temperature".into(),
         x_label: "temperature (°C)".into(),
@@ -84,8 +92,10 @@ pub fn mu_temperature(points: &[SweepPoint]) -> Option<Figure> {
             log_y: false,
             series,
             spans: Vec::new(),
+            y_range: Some((0.0, 1.75 * top.max(1e-6))),
         }],
         markers: Vec::new(),
+        legend: super::LegendAt::UpperRight,
     })
 }
 

@@ -16,7 +16,7 @@
 /// with every node entering the contact ("cogging", period one spacing). Steps of whole
 /// spacings sample it at one phase only and alias it into the mean: surface B at mesh 0.5 µm
 /// (six nodes in contact) gives µ_force 0.0263 with one-spacing steps and 0.0269 with a half
-/// or a quarter (penalty factor 10; 0.0273 and 0.0274 at factor 100, README). A step of
+/// or a quarter (penalty factor 10; 0.0273 and 0.0274 at factor 100, docs/paper-study.md). A step of
 /// `spacing/m` cycles the surface through m phases relative to the nodes.
 pub fn snapped_increment(requested: f64, spacing: f64) -> f64 {
     if !(spacing > 0.0 && requested > 0.0) {
