@@ -23,6 +23,7 @@ use fe_core::sliding::{Boundary, SlideCheckpoint, SlideMonitor, SlidingReport};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AppError;
+pub use crate::output::fields::FieldBins;
 use crate::output::HYSFRIC_VERSION;
 
 /// The file's name in the run directory.
@@ -30,7 +31,7 @@ pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"hysfric checkpoint\n";
 const HASH_LEN: usize = 64;
 /// The checkpoint format; another is refused (with what to do).
-pub const FORMAT: u32 = 2;
+pub const FORMAT: u32 = 3;
 
 /// An interrupted transient run.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -43,6 +44,8 @@ pub struct RunCheckpoint {
     pub indentation: IndentationReport,
     /// The slide at its last step boundary.
     pub slide: SlideCheckpoint,
+    /// The ParaView series' per-period dissipation record (none without field output).
+    pub fields: Option<FieldBins>,
 }
 
 /// [`RunCheckpoint`] as written: borrowed, so that writing copies nothing (the same fields in
@@ -53,6 +56,7 @@ struct RunCheckpointRef<'a> {
     elapsed_s: f64,
     indentation: &'a IndentationReport,
     slide: &'a SlideCheckpoint,
+    fields: Option<&'a FieldBins>,
 }
 
 /// `dir/checkpoint.bin`.
@@ -170,6 +174,8 @@ pub(crate) struct Keeper<'a> {
     pub(crate) stopping: bool,
     /// The record up to the last converged step of a slide that failed.
     pub(crate) partial: Option<SlidingReport>,
+    /// The field series' record at the boundary being checkpointed.
+    pub(crate) fields: Option<FieldBins>,
 }
 
 impl SlideMonitor for Keeper<'_> {
@@ -190,6 +196,7 @@ impl SlideMonitor for Keeper<'_> {
             elapsed_s: self.prior_s + self.started.elapsed().as_secs_f64(),
             indentation: self.indentation,
             slide,
+            fields: self.fields.as_ref(),
         };
         match write(&self.keep.dir, &self.keep.scene_hash, &c) {
             Ok(()) => {

@@ -165,7 +165,7 @@ impl Simulation {
                 tracing::info!(slid_um = c.slide.slid_um(), "resuming the slide from its checkpoint");
                 self.prior_s = c.elapsed_s;
                 if let Some(f) = fields.as_mut() {
-                    f.resume_at(c.slide.report.steps, c.slide.slid_um());
+                    f.resume_at(c.slide.report.steps, c.slide.slid_um(), c.fields.clone());
                 }
                 (
                     c.slide.state.clone(),
@@ -363,15 +363,13 @@ impl Simulation {
             prior_s: self.prior_s,
             stopping: false,
             partial: None,
+            fields: None,
         });
-        let inner: &mut dyn SlideMonitor = match keeper.as_mut() {
-            Some(k) => k,
-            None => &mut unmonitored,
-        };
         let period = self.model.surface.period();
         let acc = 0.5 * s.speed * s.acceleration_time;
         let mut monitor = RunMonitor {
-            inner,
+            keeper: keeper.as_mut(),
+            unmonitored: &mut unmonitored,
             fields,
             progress: SlideProgress::new(period, acc, acc + s.min_periods.max(2) as f64 * period),
         };
@@ -470,28 +468,43 @@ pub(crate) fn surface_line(model: &CellModel, state: &CellState) -> Vec<(f64, f6
 
 /// The slide's monitor in a run: checkpoints and interrupts (`inner`), field snapshots and
 /// progress.
-struct RunMonitor<'a> {
-    inner: &'a mut dyn SlideMonitor,
+struct RunMonitor<'a, 'k> {
+    keeper: Option<&'a mut Keeper<'k>>,
+    unmonitored: &'a mut Unmonitored,
     fields: Option<&'a mut FieldSeries>,
     progress: SlideProgress,
 }
 
-impl SlideMonitor for RunMonitor<'_> {
+impl RunMonitor<'_, '_> {
+    fn inner(&mut self) -> &mut dyn SlideMonitor {
+        match self.keeper.as_deref_mut() {
+            Some(k) => k,
+            None => self.unmonitored,
+        }
+    }
+}
+
+impl SlideMonitor for RunMonitor<'_, '_> {
     fn boundary(&mut self, steps: usize) -> fe_core::sliding::Boundary {
-        self.inner.boundary(steps)
+        self.inner().boundary(steps)
     }
     fn checkpoint(&mut self, checkpoint: &fe_core::sliding::SlideCheckpoint) -> Result<(), fe_core::FeError> {
-        self.inner.checkpoint(checkpoint)
+        // The field series' record goes into the checkpoint with the slide's.
+        let bins = self.fields.as_deref().map(FieldSeries::bins);
+        if let Some(k) = self.keeper.as_deref_mut() {
+            k.fields = bins;
+        }
+        self.inner().checkpoint(checkpoint)
     }
     fn failed(&mut self, report: &SlidingReport) {
-        self.inner.failed(report);
+        self.inner().failed(report);
     }
     fn accepted(&mut self, model: &CellModel, state: &CellState, sample: &fe_core::SlidingSample) {
         if let Some(f) = self.fields.as_deref_mut() {
             f.accepted(model, state, sample);
         }
         self.progress.step(sample);
-        self.inner.accepted(model, state, sample);
+        self.inner().accepted(model, state, sample);
     }
 }
 

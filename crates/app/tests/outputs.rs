@@ -384,3 +384,38 @@ print(len(m.points), len(q), float((d * a).sum()), float(m.point_data["contact_f
     );
     assert!((v[3] - 100.0).abs() < 1e-4, "meshio's Σ F_y {}", v[3]);
 }
+
+/// The headless look: `scripts/render-report.sh` renders a run's report and every plot with
+/// headless Chromium (installing Debian's `chromium` when missing) without an error, into
+/// non-empty PNGs (`cargo test --release -p hysfric --test outputs -- --ignored`).
+#[test]
+#[ignore = "needs headless Chromium (the script installs Debian's package)"]
+fn the_report_renders_in_headless_chromium() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(
+        &[
+            "-q",
+            "run",
+            "--out",
+            "r",
+            "--set",
+            "mesh.contact_size_um=1.0",
+            "--set",
+            "loading.max_periods=2",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scripts/render-report.sh");
+    let r = Command::new("bash")
+        .arg(script)
+        .arg(dir.path().join("r"))
+        .arg(dir.path().join("png"))
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for png in ["report", "mu_history", "contact_pressure", "deformed_face"] {
+        let bytes = std::fs::read(dir.path().join(format!("png/{png}.png"))).unwrap();
+        assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"), "{png}.png");
+    }
+}

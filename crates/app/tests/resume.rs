@@ -112,6 +112,20 @@ fn interrupted_runs_resume_to_the_same_result() {
             file(&dir.join("whole"), "contact_pressure.csv")
         );
         assert!(!run.join("checkpoint.bin").exists());
+        // The ParaView series carries on: the first run's indentation snapshot is kept and
+        // listed.
+        assert_eq!(file(&run, "run.pvd"), file(&dir.join("whole"), "run.pvd"), "{out}");
+        assert_eq!(
+            file(&run, "vtk/cell_0000.vtu"),
+            file(&dir.join("whole"), "vtk/cell_0000.vtu")
+        );
+        // The last snapshot too, dissipation field included: the checkpoint carries the
+        // per-period record, so nothing before the stop is lost.
+        assert_eq!(
+            file(&run, "vtk/cell_0001.vtu"),
+            file(&dir.join("whole"), "vtk/cell_0001.vtu"),
+            "{out}"
+        );
     }
 
     // A checkpoint is refused for another scene, and without one there is nothing to resume.

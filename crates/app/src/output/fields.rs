@@ -14,7 +14,9 @@
 //! `pressure_mpa` (−tr σ/3), `von_mises_mpa`, and `dissipation_mj_m3`: the viscous
 //! dissipation per reference volume (MPa = MJ/m³) over the last whole period of steady
 //! sliding (the acceleration's share before the first period ends; 0 at the end of the
-//! indentation; in the steady-state procedure, one period of the steady state).
+//! indentation; in the steady-state procedure, one period of the steady state). The
+//! per-period record ([`FieldBins`]) is kept in the checkpoint, so a resumed run writes the
+//! same fields as the uninterrupted one.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -138,6 +140,16 @@ pub fn surface_grid(model: &CellModel, state: &CellState, n: usize) -> Unstructu
     }
 }
 
+/// The per-period dissipation record of a field series, kept in a checkpoint so that a
+/// resumed run's dissipation field is the uninterrupted run's.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FieldBins {
+    /// The period being slid (−1: the acceleration) and its per-element dissipation so far.
+    pub current: (i64, Vec<f64>),
+    /// The last whole period's.
+    pub complete: Option<Vec<f64>>,
+}
+
 /// The `.vtu` series of one run and its per-period dissipation record.
 pub struct FieldSeries {
     dir: PathBuf,
@@ -160,7 +172,7 @@ impl FieldSeries {
     /// A series in `dir` with a snapshot every `every` sliding steps (0: only the end of the
     /// indentation and the last step), for periods of `period_um` counted from
     /// `steady_from_um` of slide. Keeps the entries of an earlier `run.pvd` in `dir` when
-    /// `resumed` (its `.vtu` files stay).
+    /// `resumed` (its `.vtu` files stay; [`FieldSeries::resume_at`] restores the record).
     pub fn new(dir: &Path, every: usize, period_um: f64, steady_from_um: f64, resumed: bool) -> Self {
         let entries = if resumed {
             read_pvd(&dir.join(PVD_FILE))
@@ -275,10 +287,23 @@ impl FieldSeries {
         self.snapshot(model, state, time_s, &d)
     }
 
-    /// Restarts the step count at `steps` and the slide at `slid_um` (a resumed slide).
-    pub fn resume_at(&mut self, steps: usize, slid_um: f64) {
+    /// Restarts the step count at `steps` and the slide at `slid_um` with the dissipation
+    /// record `bins` (a resumed slide).
+    pub fn resume_at(&mut self, steps: usize, slid_um: f64, bins: Option<FieldBins>) {
         self.steps = steps;
         self.last_slide_um = slid_um;
+        if let Some(b) = bins {
+            self.bin = b.current;
+            self.complete = b.complete;
+        }
+    }
+
+    /// The dissipation record now (for a checkpoint).
+    pub fn bins(&self) -> FieldBins {
+        FieldBins {
+            current: self.bin.clone(),
+            complete: self.complete.clone(),
+        }
     }
 
     /// Number of snapshots written.

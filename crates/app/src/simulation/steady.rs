@@ -29,8 +29,17 @@ impl Simulation {
                 "steady state: iteration {:>2}, residual {:.2e}, µ_force {:.6} ({} GMRES iterations, step {:.3})",
                 it.iteration, it.relative_residual, it.mu_force, it.linear_iterations, it.step_length
             );
-            tracing::debug!("{line}");
-            crate::progress::note(&line);
+            // One line either way: the log's when info logs show, else the progress line.
+            if tracing::enabled!(tracing::Level::INFO) {
+                tracing::info!(
+                    iteration = it.iteration,
+                    residual = it.relative_residual,
+                    mu_force = it.mu_force,
+                    "{line}"
+                );
+            } else {
+                crate::progress::note(&line);
+            }
         };
         let mut placement = if self.model.mesh.is_uniform() {
             FacePlacement::Uniform
