@@ -102,6 +102,7 @@ Open DIR/report.html for the results with plots, DIR/run.pvd in ParaView for the
   hysfric sweep scenes/paper --jobs 2 --out out/paper       # here; rerun to finish what is missing
   hysfric sweep scenes/paper --set mesh.contact_size_um=1.0 --slurm /shared/study --array-limit 8 --submit
   hysfric sweep --collect /shared/study --resubmit          # table so far; resubmit failed and lost tasks
+  hysfric sweep scenes/paper/A_25C_joint40.ron --set procedure=SteadyState --temperatures 150,25,0,-35,-45,-50
 OUT/report.html links every run's report; OUT/mu_temperature.svg plots µ(T) beside the study's Table 3.")]
     Sweep(SweepArgs),
     /// Time a scene: run it several times and print the median time and its split.
@@ -345,6 +346,15 @@ pub struct SweepArgs {
     /// Scene files and/or directories of scene files.
     #[arg(required_unless_present = "collect", conflicts_with = "collect")]
     pub inputs: Vec<PathBuf>,
+    /// Run every scene at each of these temperatures, °C, comma separated: one task per
+    /// point, named <scene>_<T>C (m for minus). A steady-state scene's points share one mesh
+    /// and, in a local sweep, each starts from the previous point's solution (continuation):
+    /// give them in an order where neighbours are close.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "speeds")]
+    pub temperatures: Vec<f64>,
+    /// As --temperatures, for sliding speeds, mm/s (tasks <scene>_v<V>mm_s).
+    #[arg(long, value_delimiter = ',')]
+    pub speeds: Vec<f64>,
     /// Parallel jobs, at least 1 [default: number of cores].
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..), conflicts_with = "slurm")]
     pub jobs: Option<u64>,

@@ -34,6 +34,17 @@ pub enum Outcome {
 /// says so), records its error in a `summary.json` with `complete: false` before the error is
 /// returned; so does a scene that cannot be resolved or a checkpoint that cannot be read.
 pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, AppError> {
+    run_scene_from(scene, dir, resume, None).map(|(o, _)| o)
+}
+
+/// [`run_scene`], a steady-state scene starting from `start` when given (the converged state
+/// of the previous point of a sweep, on the same mesh) and returning its converged state.
+pub fn run_scene_from(
+    scene: Scene,
+    dir: &Path,
+    resume: Resume,
+    start: Option<&fe_core::CellState>,
+) -> Result<(Outcome, Option<fe_core::CellState>), AppError> {
     let scene = scene.resolved()?;
     let hash = scene.hash()?;
     let checkpoint = match resume {
@@ -71,7 +82,7 @@ pub fn run_scene(scene: Scene, dir: &Path, resume: Resume) -> Result<Outcome, Ap
         resume,
         scene_hash: hash.clone(),
     };
-    let outcome = match catch_unwind(AssertUnwindSafe(|| run_resolved(&scene, keep, dir))) {
+    let outcome = match catch_unwind(AssertUnwindSafe(|| run_resolved(&scene, keep, dir, start))) {
         Ok(r) => r,
         Err(panic) => Err(AppError::Failed(panic_message(panic.as_ref()))),
     };
@@ -143,7 +154,12 @@ pub fn is_done(dir: &Path, hash: &str) -> bool {
     Provenance::read(dir).is_some_and(|p| p.complete && p.scene_hash == hash)
 }
 
-fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcome, AppError> {
+fn run_resolved(
+    scene: &Scene,
+    keep: Checkpointing,
+    dir: &Path,
+    start: Option<&fe_core::CellState>,
+) -> Result<(Outcome, Option<fe_core::CellState>), AppError> {
     let done = Provenance::complete(&keep.scene_hash);
     if let EstimatorSpec::Spectral { points } = scene.estimator {
         let summary = spectral_cmd::run(scene, points, dir)?;
@@ -159,13 +175,18 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
         written.extend(["report.md".to_string(), "report.html".to_string()]);
         crate::output::report::write_spectral(dir, scene, &summary, &plots, &written)?;
         write_summary(dir, &done, Some(&summary), scene)?;
-        return Ok(Outcome::Spectral(summary, written));
+        return Ok((Outcome::Spectral(summary, written), None));
     }
     let mut simulation = Simulation::new(scene.clone())?;
     if scene.output.vtk {
         simulation = simulation.with_fields(dir);
     }
-    let result = simulation.run_kept(Some(keep))?;
+    let (result, state) = if scene.procedure() == crate::scene::Procedure::SteadyState {
+        let (r, st) = simulation.run_steady_from(start)?;
+        (r, Some(st))
+    } else {
+        (simulation.run_kept(Some(keep))?, None)
+    };
     refuse_non_finite(&result)?;
     let mut written = write_run(dir, &result)?;
     let snapshots = crate::output::fields::count(dir);
@@ -193,7 +214,7 @@ fn run_resolved(scene: &Scene, keep: Checkpointing, dir: &Path) -> Result<Outcom
     if file.exists() {
         std::fs::remove_file(&file).map_err(|source| AppError::Io { path: file, source })?;
     }
-    Ok(Outcome::FiniteElement(Box::new(result), written))
+    Ok((Outcome::FiniteElement(Box::new(result), written), state))
 }
 
 /// Stops a run whose results hold a NaN or an infinity, naming them, before anything is

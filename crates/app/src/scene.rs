@@ -132,6 +132,12 @@ pub struct Mesh {
     /// size between patches. Default: a sixteenth of the shortest wavelength, at most a 32nd of
     /// the period; `contact_size_um` itself gives a uniform face.
     pub coarse_size_um: Option<f64>,
+    /// `procedure: SteadyState` only: the x ranges `(left, right)` (µm, in the cell) to
+    /// refine the face over, instead of the spectral estimate's patches (and no re-placement
+    /// from the FE contact). A sweep over temperatures or speeds writes the union of its
+    /// points' patches here, so that every point has one mesh and can start from its
+    /// neighbour. Default: placed from the spectral estimate.
+    pub face_patches_um: Option<Vec<(f64, f64)>>,
 }
 
 impl Default for Mesh {
@@ -143,6 +149,7 @@ impl Default for Mesh {
             max_aspect: 4.0,
             growth: 1.1,
             coarse_size_um: None,
+            face_patches_um: None,
         }
     }
 }

@@ -47,6 +47,9 @@ pub struct Simulation {
     prior_s: f64,
     /// Where ParaView files go (none: not written).
     fields_dir: Option<std::path::PathBuf>,
+    /// The face columns were given (a continuation's shared face, `mesh.face_patches_um`):
+    /// the steady state does not re-place them.
+    given_face: bool,
 }
 
 impl Simulation {
@@ -68,12 +71,16 @@ impl Simulation {
         wiring::validate_pressure(&scene, law.plane_strain_modulus())?;
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
-        let face = match given {
-            Some(f) => f,
-            None if scene.procedure() == crate::scene::Procedure::SteadyState => {
-                face::initial(&scene, &linear, surface.as_ref())
+        let steady = scene.procedure() == crate::scene::Procedure::SteadyState;
+        let given_face = given.is_some() || (steady && scene.mesh.face_patches_um.is_some());
+        let face = match (given, &scene.mesh.face_patches_um) {
+            (Some(f), _) => f,
+            (None, Some(patches)) if steady => {
+                let patches: Vec<[f64; 2]> = patches.iter().map(|&(l, r)| [l, r]).collect();
+                face::graded(&scene, surface.as_ref(), &patches)
             }
-            None => FaceSpacing::Uniform,
+            (None, _) if steady => face::initial(&scene, &linear, surface.as_ref()),
+            (None, _) => FaceSpacing::Uniform,
         };
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period(), face))?;
         let model = CellModel::new(wiring::cell_parts(&scene, mesh, surface, law, loading_modulus)?)?;
@@ -89,6 +96,7 @@ impl Simulation {
             loading_modulus,
             prior_s: 0.0,
             fields_dir: None,
+            given_face,
         })
     }
 

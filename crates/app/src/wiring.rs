@@ -50,6 +50,31 @@ pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), Ap
             shortest / MIN_ELEMENTS_PER_WAVELENGTH
         )));
     }
+    if let Some(patches) = &scene.mesh.face_patches_um {
+        let period = surface.period();
+        if scene.procedure() != Procedure::SteadyState {
+            return Err(AppError::Invalid(
+                "mesh.face_patches_um places the steady state's fine face columns; remove it for the transient \
+                 (its face is uniform)"
+                    .into(),
+            ));
+        }
+        if patches.len() > 10_000 {
+            return Err(AppError::Invalid(format!(
+                "mesh.face_patches_um has {} patches; at most 10000",
+                patches.len()
+            )));
+        }
+        if let Some((l, r)) = patches
+            .iter()
+            .find(|(l, r)| !(l.is_finite() && r.is_finite() && l < r && r - l <= period))
+        {
+            return Err(AppError::Invalid(format!(
+                "mesh.face_patches_um: ({l}, {r}) is not a patch: give (left, right) in µm with left < right, \
+                 at most the period {period} µm wide"
+            )));
+        }
+    }
     if let Some(c) = scene.mesh.coarse_size_um {
         if scene.procedure() != Procedure::SteadyState {
             return Err(AppError::Invalid(

@@ -641,3 +641,97 @@ fn deeply_nested_input_is_a_clean_error() {
         stderr(&o)
     );
 }
+
+/// A sweep over temperatures: one task per point, named by it; a steady-state scene's close
+/// points continue from their neighbour on one shared mesh, and a continued point gives the
+/// same µ as its resolved scene run on its own (to the Newton tolerance); a far point starts
+/// from its indentation. A transient scene's points are plain tasks.
+#[test]
+fn sweep_over_temperatures_continues_close_steady_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(
+        &[
+            "sweep",
+            "--out",
+            "t",
+            "--set",
+            "procedure=SteadyState",
+            "--set",
+            "mesh.contact_size_um=1.0",
+            "--temperatures",
+            "25,20,-35",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/default.ron"),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let study = dir.path().join("t");
+    let summary = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(study.join(name).join("summary.json")).unwrap()).unwrap()
+    };
+    let (first, close, far) = (summary("default_25C"), summary("default_20C"), summary("default_m35C"));
+    assert_eq!(first["start"], "indentation");
+    assert_eq!(close["start"], "continuation", "20 °C is close to 25 °C");
+    assert_eq!(far["start"], "indentation", "−35 °C is 8× stiffer than 20 °C");
+    assert_eq!(close["scene"]["temperature_c"], 20.0);
+    let patches = &first["scene"]["mesh"]["face_patches_um"];
+    assert!(
+        patches.as_array().is_some_and(|p| p.len() >= 3),
+        "one face for the chain: {patches}"
+    );
+    assert_eq!(patches, &far["scene"]["mesh"]["face_patches_um"]);
+    // The continued point alone, from its resolved scene: the same µ.
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(study.join("manifest.json")).unwrap()).unwrap();
+    let task = &manifest["tasks"][1];
+    assert_eq!(task["name"], "default_20C");
+    assert_eq!(task["chain"], 0);
+    let scene = study.join(task["scene"].as_str().unwrap());
+    let o = hysfric(&["-q", "run", scene.to_str().unwrap(), "--out", "alone"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let alone: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("alone/summary.json")).unwrap()).unwrap();
+    assert_eq!(alone["start"], "indentation");
+    let (a, b) = (alone["mu_force"].as_f64().unwrap(), close["mu_force"].as_f64().unwrap());
+    assert!((a - b).abs() < 1e-4 * a, "continued {b} against alone {a}");
+    // The sweep's µ(T) plot and report.
+    assert!(std::fs::read_to_string(study.join("mu_temperature.svg"))
+        .unwrap()
+        .contains("default"));
+    // Transient points are plain tasks; a speed must be positive.
+    let o = hysfric(
+        &[
+            "sweep",
+            "--slurm",
+            "s",
+            "--speeds",
+            "1,10",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/default.ron"),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s/manifest.json")).unwrap()).unwrap();
+    let names: Vec<&str> = m["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["default_v1mm_s", "default_v10mm_s"]);
+    assert!(m["tasks"][0].get("chain").is_none());
+    let o = hysfric(
+        &[
+            "sweep",
+            "--out",
+            "z",
+            "--speeds",
+            "0",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/default.ron"),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("0 is not a speed > 0 (mm/s)"), "{}", stderr(&o));
+}

@@ -4,8 +4,9 @@ use std::path::Path;
 
 use crate::cli::SweepArgs;
 use crate::error::AppError;
+use crate::steady_curve::Axis;
 use crate::study::collect::{collect, Collection};
-use crate::study::local::{collect_scenes, sweep as run_sweep, Action};
+use crate::study::local::{collect_scenes, sweep_points, Action};
 use crate::study::manifest::Manifest;
 use crate::study::slurm::{self, SlurmOptions};
 
@@ -27,7 +28,14 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
     // Scenes run side by side: their bars or lines would interleave unnamed; the sweep logs
     // its tasks instead (-v).
     crate::progress::set_mode(crate::progress::Mode::Off);
-    let outcome = run_sweep(&files, &args.out, jobs, &args.overrides, args.retry_failed)?;
+    let outcome = sweep_points(
+        &files,
+        &args.out,
+        jobs,
+        &args.overrides,
+        args.retry_failed,
+        points(&args),
+    )?;
     print!("{}", outcome.collection.table);
     if outcome.count(Action::Interrupted) > 0 {
         return Err(AppError::SweepInterrupted {
@@ -56,6 +64,17 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
     )
 }
 
+/// The sweep's points: `--temperatures` or `--speeds`, if given.
+fn points(args: &SweepArgs) -> Option<(Axis, &[f64])> {
+    if !args.temperatures.is_empty() {
+        Some((Axis::Temperature, &args.temperatures))
+    } else if !args.speeds.is_empty() {
+        Some((Axis::Speed, &args.speeds))
+    } else {
+        None
+    }
+}
+
 fn generate(args: &SweepArgs, files: &[std::path::PathBuf], dir: &Path) -> Result<(), AppError> {
     let hysfric = match &args.hysfric {
         Some(p) => std::path::absolute(p).map_err(|source| AppError::Io {
@@ -75,7 +94,7 @@ fn generate(args: &SweepArgs, files: &[std::path::PathBuf], dir: &Path) -> Resul
         array_limit: args.array_limit,
         hysfric,
     };
-    let (manifest, script) = slurm::generate(files, &args.overrides, dir, &options)?;
+    let (manifest, script) = slurm::generate_points(files, &args.overrides, points(args), dir, &options)?;
     println!(
         "written   {} ({} tasks) and {}",
         script.display(),

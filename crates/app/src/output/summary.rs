@@ -137,6 +137,9 @@ pub struct SteadySummary {
     /// (0 otherwise); included in the run's wall time.
     pub first_placement_s: f64,
     /// Newton iterations of the steady solve (the starting indentation's are in
+    /// What the solve started from: `indentation` or `continuation` (the previous point of
+    /// a sweep over temperatures or speeds, on the same mesh).
+    pub start: &'static str,
     /// `newton_iterations`).
     pub iterations: usize,
     /// GMRES iterations in all.

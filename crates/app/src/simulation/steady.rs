@@ -1,6 +1,7 @@
 //! `procedure: SteadyState`: the steady sliding state in the surface frame
 //! ([`fe_core::procedures::steady`]) and what it reports.
 
+use fe_core::indentation::IndentationSettings;
 use fe_core::procedures::steady::{SteadyCell, SteadyIteration, SteadySettings};
 use fe_core::CellState;
 use postproc::contact_patch::summarize;
@@ -43,7 +44,7 @@ impl Simulation {
         };
         let mut placement = if self.model.mesh.is_uniform() {
             FacePlacement::Uniform
-        } else if from.is_some() {
+        } else if from.is_some() || self.given_face {
             FacePlacement::Given
         } else {
             FacePlacement::Spectral
@@ -130,6 +131,7 @@ impl Simulation {
             coarse_size_um: m.mesh.coarse_size,
             face_columns: m.mesh.bottom.len(),
             first_placement_s: first_solve_s,
+            start: if from.is_some() { "continuation" } else { "indentation" },
             iterations: report.iterations,
             linear_iterations: report.linear_iterations,
             residual_evaluations: report.residual_evaluations,
@@ -162,11 +164,19 @@ impl Simulation {
 
 /// The steady-state settings of a scene: its Newton tolerance and iteration limit, and the
 /// starting indentation's settings.
+/// The relative residual tolerance of the steady state's starting indentation.
+const START_TOLERANCE: f64 = 1e-5;
+
 pub(crate) fn steady_settings(scene: &crate::scene::Scene) -> SteadySettings {
     SteadySettings {
         relative_tolerance: scene.numerics.relative_tolerance,
         max_iterations: scene.numerics.max_iterations.max(40),
-        indentation: wiring::indentation_settings(scene),
+        indentation: IndentationSettings {
+            // The start only: the steady Newton begins ~1e-2 away (the branches' memory), so
+            // the indentation's last digits are wasted work.
+            relative_tolerance: scene.numerics.relative_tolerance.max(START_TOLERANCE),
+            ..wiring::indentation_settings(scene)
+        },
         ..SteadySettings::default()
     }
 }

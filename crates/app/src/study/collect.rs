@@ -238,6 +238,7 @@ mod tests {
             scene: Some(format!("scenes/{index:04}.ron").into()),
             hash: Some(format!("h{index}")),
             error: None,
+            chain: None,
         };
         let mut tasks = vec![task(0, "done"), task(1, "failed"), task(2, "missing"), task(3, "stale")];
         tasks.push(Task {

@@ -42,6 +42,25 @@ pub struct Task {
     pub hash: Option<String>,
     /// Why the scene does not resolve (a syntax error, a missing material file, …).
     pub error: Option<String>,
+    /// The chain the task belongs to: the points of one scene over temperatures or speeds in
+    /// the steady state, which a local sweep runs in order, each from the previous one's
+    /// converged state (continuation). `None`: the task runs on its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<usize>,
+}
+
+/// One task to make: a scene file, the overrides of this task alone (after the study's), the
+/// suffix of its name and its chain.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TaskSpec {
+    /// The scene file.
+    pub source: PathBuf,
+    /// `--set`-style overrides of this task, applied after the study's.
+    pub extra: Vec<String>,
+    /// Appended to the scene file's stem, with `_`, to name the task.
+    pub suffix: Option<String>,
+    /// See [`Task::chain`].
+    pub chain: Option<usize>,
 }
 
 /// The tasks of a study and how they were made.
@@ -74,14 +93,32 @@ impl Manifest {
     /// `dir/manifest.json`; a scene that does not resolve is a task with its error. Older
     /// resolved scene files beyond the new tasks are removed.
     pub fn build(files: &[PathBuf], overrides: &[String], dir: &Path) -> Result<Self, AppError> {
+        let specs: Vec<TaskSpec> = files
+            .iter()
+            .map(|f| TaskSpec {
+                source: f.clone(),
+                ..TaskSpec::default()
+            })
+            .collect();
+        Self::build_tasks(&specs, overrides, dir)
+    }
+
+    /// [`Manifest::build`] of the tasks `specs`.
+    pub fn build_tasks(specs: &[TaskSpec], overrides: &[String], dir: &Path) -> Result<Self, AppError> {
         let scenes = dir.join("scenes");
         std::fs::create_dir_all(&scenes).map_err(io(&scenes))?;
         let mut names = std::collections::HashSet::new();
-        let mut tasks = Vec::with_capacity(files.len());
-        for (index, source) in files.iter().enumerate() {
+        let mut tasks = Vec::with_capacity(specs.len());
+        for (index, spec) in specs.iter().enumerate() {
+            let source = &spec.source;
             let stem = source
                 .file_stem()
                 .map_or("scene".into(), |s| s.to_string_lossy().to_string());
+            let stem = match &spec.suffix {
+                Some(x) => format!("{stem}_{x}"),
+                None => stem,
+            };
+            let all: Vec<String> = overrides.iter().chain(&spec.extra).cloned().collect();
             let name = if !RESERVED.contains(&stem.as_str()) && names.insert(stem.clone()) {
                 stem
             } else {
@@ -89,15 +126,15 @@ impl Manifest {
             };
             names.insert(name.clone());
             let file = PathBuf::from("scenes").join(scene_file_name(index));
-            let task = match resolve(source, overrides) {
+            let task = match resolve(source, &all) {
                 Ok((text, hash)) => {
                     let header = format!(
                         "// hysfric {HYSFRIC_VERSION} study task {index}: {} resolved{}\n// scene hash {hash}\n",
                         source.display(),
-                        if overrides.is_empty() {
+                        if all.is_empty() {
                             String::new()
                         } else {
-                            format!(" with --set {}", overrides.join(" --set "))
+                            format!(" with --set {}", all.join(" --set "))
                         }
                     );
                     write_atomic(&dir.join(&file), &(header + &text + "\n"))?;
@@ -108,6 +145,7 @@ impl Manifest {
                         scene: Some(file),
                         hash: Some(hash),
                         error: None,
+                        chain: spec.chain,
                     }
                 }
                 Err(e) => Task {
@@ -117,11 +155,12 @@ impl Manifest {
                     scene: None,
                     hash: None,
                     error: Some(e.to_string()),
+                    chain: spec.chain,
                 },
             };
             tasks.push(task);
         }
-        remove_stale_scenes(&scenes, files.len())?;
+        remove_stale_scenes(&scenes, specs.len())?;
         let manifest = Self {
             format: MANIFEST_FORMAT,
             hysfric_version: HYSFRIC_VERSION.into(),

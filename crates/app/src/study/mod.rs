@@ -15,4 +15,5 @@
 pub mod collect;
 pub mod local;
 pub mod manifest;
+pub mod points;
 pub mod slurm;

@@ -164,12 +164,26 @@ pub fn generate(
     dir: &Path,
     options: &SlurmOptions,
 ) -> Result<(Manifest, PathBuf), AppError> {
+    generate_points(files, overrides, None, dir, options)
+}
+
+/// [`generate`] with every scene at each of `points` ([`super::points`]). The tasks of a
+/// steady-state chain share its mesh but run as independent array tasks, each from its own
+/// indentation (continuation is a local sweep's).
+pub fn generate_points(
+    files: &[PathBuf],
+    overrides: &[String],
+    points: Option<(crate::steady_curve::Axis, &[f64])>,
+    dir: &Path,
+    options: &SlurmOptions,
+) -> Result<(Manifest, PathBuf), AppError> {
     options.validate()?;
     let dir = std::path::absolute(dir).map_err(|source| AppError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
-    let manifest = Manifest::build(files, overrides, &dir)?;
+    let specs = super::points::tasks(files, overrides, points)?;
+    let manifest = Manifest::build_tasks(&specs, overrides, &dir)?;
     let broken: Vec<String> = manifest
         .tasks
         .iter()
@@ -301,6 +315,7 @@ mod tests {
             scene: Some(format!("scenes/{index:04}.ron").into()),
             hash: Some("h".into()),
             error: None,
+            chain: None,
         };
         let m = Manifest {
             format: 1,
