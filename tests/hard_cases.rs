@@ -178,16 +178,24 @@ fn coulomb_interface_of_half_on_a_curved_surface() {
     let expected = slip_work_mu(&r, &surface, mu_i);
     println!(
         "µ_i = {mu_i}: µ_force {:.5}, µ_energy {:.5}, slip work {expected:.5}, balance {:+.3} %, {} steps, {} + {} Newton iterations, {} cut-backs",
-        s.mu_force,
-        s.mu_energy,
+        s.estimates.mu_force,
+        s.estimates.mu_energy,
         100.0 * s.energy_balance_error,
         s.sliding_steps,
         s.sliding_newton_iterations,
         s.sliding_failed_newton_iterations,
         r.summary.cutbacks
     );
-    assert!((s.mu_force / expected - 1.0).abs() < 0.02, "µ_force {}", s.mu_force);
-    assert!((s.mu_energy / expected - 1.0).abs() < 0.02, "µ_energy {}", s.mu_energy);
+    assert!(
+        (s.estimates.mu_force / expected - 1.0).abs() < 0.02,
+        "µ_force {}",
+        s.estimates.mu_force
+    );
+    assert!(
+        (s.estimates.mu_energy / expected - 1.0).abs() < 0.02,
+        "µ_energy {}",
+        s.estimates.mu_energy
+    );
     assert!(s.energy_balance_error.abs() < 0.02);
 }
 
@@ -208,8 +216,8 @@ fn the_indefinite_tangent_case_converges_and_balances() {
     let s = r.summary.sliding.as_ref().unwrap();
     println!(
         "B sine, one term: µ_force {:.5}, µ_energy {:.5}, balance {:+.3} %, steady {} after {:.1} periods, {} steps, {} + {} Newton iterations, {} cut-backs, {} loose",
-        s.mu_force,
-        s.mu_energy,
+        s.estimates.mu_force,
+        s.estimates.mu_energy,
         100.0 * s.energy_balance_error,
         s.steady,
         s.periods,
@@ -222,7 +230,7 @@ fn the_indefinite_tangent_case_converges_and_balances() {
     assert!(s.steady);
     assert_eq!(r.summary.accepted_loose_steps, 0);
     assert!(s.energy_balance_error.abs() < 0.02, "{}", s.energy_balance_error);
-    assert!((s.mu_energy / s.mu_force - 1.0).abs() < 0.03);
+    assert!((s.estimates.mu_energy / s.estimates.mu_force - 1.0).abs() < 0.03);
 }
 
 /// A+B at 25 °C at the study's 0.25 µm mesh (11 minutes): steady, the energy balance within
@@ -240,8 +248,8 @@ fn ab_25c_at_the_study_mesh() {
     let s = r.summary.sliding.as_ref().unwrap();
     println!(
         "A+B 25 °C at 0.25 µm: µ_force {:.5}, µ_energy {:.5}, balance {:+.3} %, steady {}, {} DOFs, {:.0} s",
-        s.mu_force,
-        s.mu_energy,
+        s.estimates.mu_force,
+        s.estimates.mu_energy,
         100.0 * s.energy_balance_error,
         s.steady,
         r.summary.dofs,
@@ -249,5 +257,5 @@ fn ab_25c_at_the_study_mesh() {
     );
     assert!(s.steady);
     assert!(s.energy_balance_error.abs() < 0.02);
-    assert!((s.mu_energy / s.mu_force - 1.0).abs() < 0.02);
+    assert!((s.estimates.mu_energy / s.estimates.mu_force - 1.0).abs() < 0.02);
 }

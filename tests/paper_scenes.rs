@@ -36,8 +36,8 @@ fn check(name: &str) {
         .expect("run succeeds");
     // The transient's µ, or the steady state's (the cold scenes added for it run it).
     let (mu_force, mu_energy, steady) = match (&r.summary.sliding, &r.summary.steady_state) {
-        (Some(s), _) => (s.mu_force, s.mu_energy, Some(s.steady)),
-        (None, Some(s)) => (s.mu_force, s.mu_energy, None),
+        (Some(s), _) => (s.estimates.mu_force, s.estimates.mu_energy, Some(s.steady)),
+        (None, Some(s)) => (s.estimates.mu_force, s.estimates.mu_energy, None),
         (None, None) => panic!("{name}: not a sliding scene"),
     };
     let got = [

@@ -61,8 +61,8 @@ fn full_contact_sliding_matches_closed_form_and_balances_energy() {
         println!(
             "v = {speed_mm_s} mm/s (ωτ = {:.2}): µ_force {:.5e}, µ_energy {:.5e}, closed form {:.5e}; balance {:+.3} %; {} steps",
             k * speed_mm_s * 1e3 * TAU_S,
-            s.mu_force,
-            s.mu_energy,
+            s.estimates.mu_force,
+            s.estimates.mu_energy,
             exact,
             100.0 * s.energy_balance_error,
             s.sliding_steps
@@ -74,11 +74,11 @@ fn full_contact_sliding_matches_closed_form_and_balances_energy() {
         );
         reference.check(
             &format!("full_contact/mu_force/v={speed_mm_s}"),
-            s.mu_force / exact - 1.0,
+            s.estimates.mu_force / exact - 1.0,
         );
         reference.check(
             &format!("full_contact/mu_energy_vs_force/v={speed_mm_s}"),
-            s.mu_energy / s.mu_force - 1.0,
+            s.estimates.mu_energy / s.estimates.mu_force - 1.0,
         );
         reference.check(
             &format!("full_contact/energy_balance/v={speed_mm_s}"),
@@ -99,11 +99,11 @@ fn elastic_frictionless_sliding_has_no_friction() {
     let s = sliding(&r);
     println!(
         "elastic: µ_force {:.3e}, µ_energy {:.3e}, contact fraction {:.3}, balance {:.3e}",
-        s.mu_force, s.mu_energy, r.summary.contact_fraction, s.energy_balance_error
+        s.estimates.mu_force, s.estimates.mu_energy, r.summary.contact_fraction, s.energy_balance_error
     );
     assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
-    reference.check("elastic/mu_force", s.mu_force);
-    reference.check("elastic/mu_energy", s.mu_energy);
+    reference.check("elastic/mu_force", s.estimates.mu_force);
+    reference.check("elastic/mu_energy", s.estimates.mu_energy);
     reference.check("elastic/energy_balance", s.energy_balance_error);
 }
 
@@ -140,8 +140,8 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
         s.sliding_steps,
         s.slide_increment_um,
         s.sliding_newton_iterations,
-        s.mu_force,
-        s.mu_energy,
+        s.estimates.mu_force,
+        s.estimates.mu_energy,
         r.summary.contact_fraction
     );
     assert!((s.slide_increment_um / spacing - 1.0).abs() < 1e-9);
@@ -150,7 +150,7 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
         s.sliding_newton_iterations <= s.sliding_steps + 2,
         "one iteration per step"
     );
-    reference.check("steep_elastic/whole_spacing/mu_force", s.mu_force);
+    reference.check("steep_elastic/whole_spacing/mu_force", s.estimates.mu_force);
 }
 
 /// The same steep sine with the default increment, λ/50 = 0.22 µm, which is below one face
@@ -164,11 +164,11 @@ fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
     let s = sliding(&r);
     println!(
         "steep elastic, default increment: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, µ_energy {:.2e}, balance {:.2e}",
-        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.mu_force, s.mu_energy, s.energy_balance_error
+        s.sliding_steps, s.slide_increment_um, s.sliding_newton_iterations, s.estimates.mu_force, s.estimates.mu_energy, s.energy_balance_error
     );
     assert!((s.slide_increment_um / (0.5 * spacing) - 1.0).abs() < 1e-9);
-    reference.check("steep_elastic/half_spacing/mu_force", s.mu_force);
-    reference.check("steep_elastic/half_spacing/mu_energy", s.mu_energy);
+    reference.check("steep_elastic/half_spacing/mu_force", s.estimates.mu_force);
+    reference.check("steep_elastic/half_spacing/mu_energy", s.estimates.mu_energy);
     reference.check("steep_elastic/half_spacing/energy_balance", s.energy_balance_error);
 }
 
@@ -192,8 +192,8 @@ fn finite_strain_viscoelastic_sliding_balances_energy() {
     let s = sliding(&r);
     println!(
         "B 25 °C joint40: µ_force {:.5}, µ_energy {:.5}, balance {:+.3} %, h {:.3} µm, {} steps of {:.4} µm, a contact in {:.1}, steady {}",
-        s.mu_force,
-        s.mu_energy,
+        s.estimates.mu_force,
+        s.estimates.mu_energy,
         100.0 * s.energy_balance_error,
         r.summary.penetration_um,
         s.sliding_steps,
@@ -201,9 +201,16 @@ fn finite_strain_viscoelastic_sliding_balances_energy() {
         s.steps_per_contact,
         s.steady
     );
-    assert!(s.steady && s.mu_force > 0.02, "µ_force {}", s.mu_force);
+    assert!(
+        s.steady && s.estimates.mu_force > 0.02,
+        "µ_force {}",
+        s.estimates.mu_force
+    );
     reference.check("finite_strain_B25/energy_balance", s.energy_balance_error);
-    reference.check("finite_strain_B25/mu_energy_vs_force", s.mu_energy / s.mu_force - 1.0);
+    reference.check(
+        "finite_strain_B25/mu_energy_vs_force",
+        s.estimates.mu_energy / s.estimates.mu_force - 1.0,
+    );
     // The contact (a fifth of the 11.11 µm period at this mesh) is crossed in about 19 steps
     // of 0.12 µm.
     assert!(
@@ -280,7 +287,7 @@ fn quarter_period_phase_shift_changes_nothing() {
             0.5 * std::f64::consts::PI
         ),
     ]);
-    let (ma, mb) = (sliding(&a).mu_force, sliding(&b).mu_force);
+    let (ma, mb) = (sliding(&a).estimates.mu_force, sliding(&b).estimates.mu_force);
     println!("phase 0: µ {ma:.5e}; phase π/2: µ {mb:.5e}");
     reference("sliding").check("phase_shift/mu_force", ma / mb - 1.0);
 }
@@ -309,12 +316,12 @@ fn spectral_and_fe_agree_on_small_amplitude_partial_contact() {
         let s = sliding(&fe);
         println!(
             "v = {speed_mm_s} mm/s: FE µ {:.5e} (contact {:.3}), spectral µ {:.5e} (contact {:.3})",
-            s.mu_force, fe.summary.contact_fraction, sp.mu_spectral, sp.contact_fraction
+            s.estimates.mu_force, fe.summary.contact_fraction, sp.mu_spectral, sp.contact_fraction
         );
         assert!(fe.summary.contact_fraction < 0.95, "partial contact expected");
         reference.check(
             &format!("spectral_vs_fe/mu/v={speed_mm_s}"),
-            s.mu_force / sp.mu_spectral - 1.0,
+            s.estimates.mu_force / sp.mu_spectral - 1.0,
         );
     }
 }
@@ -332,15 +339,15 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
     let s = sliding(&r);
     println!(
         "flat, µ_interface 0.3: µ_force {:.8}, µ_energy {:.8}, ALLFD {:.4e}, balance {:+.4} %, solver {}",
-        s.mu_force,
-        s.mu_energy,
+        s.estimates.mu_force,
+        s.estimates.mu_energy,
         s.allfd,
         100.0 * s.energy_balance_error,
         r.summary.model.solver
     );
     assert_eq!(r.summary.model.solver, "faer-lu");
-    reference.check("coulomb_flat/mu_force", s.mu_force / 0.3 - 1.0);
-    reference.check("coulomb_flat/mu_energy", s.mu_energy / 0.3 - 1.0);
+    reference.check("coulomb_flat/mu_force", s.estimates.mu_force / 0.3 - 1.0);
+    reference.check("coulomb_flat/mu_energy", s.estimates.mu_energy / 0.3 - 1.0);
     assert!(s.allfd > 0.0);
     reference.check("coulomb_flat/energy_balance", s.energy_balance_error);
 }
@@ -371,8 +378,8 @@ fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
         let expected = common::slip_work_mu(&r, &surface, mu_interface);
         println!(
             "{law}, sine, µ_interface {mu_interface}: µ_force {:.5}, µ_energy {:.5}, slip work predicts {expected:.5}; ALLFD {:.4e} of W_ext {:.4e}, balance {:+.3} %, contact fraction {:.3}, {} steps, {} + {} Newton iterations",
-            s.mu_force,
-            s.mu_energy,
+            s.estimates.mu_force,
+            s.estimates.mu_energy,
             s.allfd,
             s.external_work,
             100.0 * s.energy_balance_error,
@@ -383,8 +390,14 @@ fn coulomb_interface_friction_on_a_sine_matches_the_slip_work() {
         );
         assert!(r.summary.contact_fraction < 0.9, "partial contact expected");
         assert!(expected > 1.003 * mu_interface, "the slope must matter here");
-        reference.check(&format!("coulomb_sine/{law}/mu_force"), s.mu_force / expected - 1.0);
-        reference.check(&format!("coulomb_sine/{law}/mu_energy"), s.mu_energy / expected - 1.0);
+        reference.check(
+            &format!("coulomb_sine/{law}/mu_force"),
+            s.estimates.mu_force / expected - 1.0,
+        );
+        reference.check(
+            &format!("coulomb_sine/{law}/mu_energy"),
+            s.estimates.mu_energy / expected - 1.0,
+        );
         assert!(s.steady);
         reference.check(&format!("coulomb_sine/{law}/energy_balance"), s.energy_balance_error);
     }
@@ -453,11 +466,11 @@ fn slide_increment_ladder_reproduces() {
         let s = sliding(&r);
         println!(
             "{inc} µm: µ_force {:.5} in {:.2} steps a crossing",
-            s.mu_force, s.steps_per_contact
+            s.estimates.mu_force, s.steps_per_contact
         );
         reference.check(
             &format!("A_m35C/reproduce/{inc:?}"),
-            s.mu_force / rung["mu_force"].as_f64().unwrap() - 1.0,
+            s.estimates.mu_force / rung["mu_force"].as_f64().unwrap() - 1.0,
         );
         assert!((s.steps_per_contact - rung["steps_per_contact"].as_f64().unwrap()).abs() < 0.05);
     }

@@ -31,7 +31,7 @@ fn steady(rel: &str, set: &[String]) -> (f64, f64, f64) {
     assert_eq!(r.summary.procedure, "SteadyState");
     let s = r.summary.steady_state.as_ref().expect("steady-state summary");
     assert!(s.relative_residual < 1e-6, "residual {}", s.relative_residual);
-    (s.mu_force, s.mu_energy, r.summary.contact_fraction)
+    (s.estimates.mu_force, s.estimates.mu_energy, r.summary.contact_fraction)
 }
 
 const ONE_TERM: &str = "scenes/verification/one_term_full_contact.ron";
@@ -218,7 +218,7 @@ fn steady_run(rel: &str, set: &[String]) -> (f64, f64, usize) {
         .run()
         .expect("steady state converges");
     let s = r.summary.steady_state.as_ref().expect("steady-state summary");
-    (s.mu_force, s.closure_error, r.summary.dofs)
+    (s.estimates.mu_force, s.closure_error, r.summary.dofs)
 }
 
 #[test]

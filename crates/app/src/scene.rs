@@ -136,7 +136,9 @@ pub struct Mesh {
     /// refine the face over, instead of the spectral estimate's patches (and no re-placement
     /// from the FE contact). A sweep over temperatures or speeds writes the union of its
     /// points' patches here, so that every point has one mesh and can start from its
-    /// neighbour. Default: placed from the spectral estimate.
+    /// neighbour. Default: placed from the spectral estimate. (Left out of the resolved scene
+    /// when absent, so that the scene hashes of earlier studies stay.)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub face_patches_um: Option<Vec<(f64, f64)>>,
 }
 

@@ -434,12 +434,14 @@ impl Simulation {
         let used = used_increment(&sr.history).unwrap_or(s.slide_increment);
         let patch_width = contact.contact_fraction * self.model.mesh.width / contact.patches.len().max(1) as f64;
         let summary = SlidingSummary {
-            mu_force: est(ForceEstimator.estimate(&sr.history)),
-            mu_energy: est(EnergyEstimator.estimate(&sr.history)),
-            mu_semi_analytical: est(semi.estimate(&sr.history)),
-            storage_at_excitation_mpa: semi.storage_mpa,
-            tan_delta_at_excitation: semi.tan_delta,
-            excitation_hz: f,
+            estimates: crate::output::Estimates {
+                mu_force: est(ForceEstimator.estimate(&sr.history)),
+                mu_energy: est(EnergyEstimator.estimate(&sr.history)),
+                mu_semi_analytical: est(semi.estimate(&sr.history)),
+                storage_at_excitation_mpa: semi.storage_mpa,
+                tan_delta_at_excitation: semi.tan_delta,
+                excitation_hz: f,
+            },
             steady: sr.steady,
             periods: sr.periods,
             period_mu_force: sr.period_mu.clone(),

@@ -109,8 +109,8 @@ pub fn steady_curve(
             .ok_or_else(|| AppError::Invalid("the steady procedure gave no steady-state summary".into()))?;
         points.push(CurvePoint {
             value: v,
-            mu_force: st.mu_force,
-            mu_energy: st.mu_energy,
+            mu_force: st.estimates.mu_force,
+            mu_energy: st.estimates.mu_energy,
             contact_fraction: result.summary.contact_fraction,
             iterations: st.iterations,
             linear_iterations: st.linear_iterations,

@@ -10,7 +10,7 @@ mod summary;
 mod summary_file;
 
 pub use summary::{
-    ModelDescription, RunResult, RunSummary, SlidingSummary, SteadySummary, Timings, WestergaardReference,
+    Estimates, ModelDescription, RunResult, RunSummary, SlidingSummary, SteadySummary, Timings, WestergaardReference,
     MIN_STEPS_PER_CONTACT,
 };
 pub use summary_file::{write_summary, Provenance, HYSFRIC_VERSION};
@@ -145,8 +145,8 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
     let _ = writeln!(
         out,
         "friction  µ_force {:.5}, µ_energy {:.5}; {} after {:.1} periods (per-period µ {:?})",
-        sl.mu_force,
-        sl.mu_energy,
+        sl.estimates.mu_force,
+        sl.estimates.mu_energy,
         if sl.steady {
             "steady"
         } else {
@@ -155,7 +155,7 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
         sl.periods,
         sl.period_mu_force.iter().map(|m| format!("{m:.5}")).collect::<Vec<_>>()
     );
-    mu0_line(out, sl.mu_semi_analytical);
+    mu0_line(out, sl.estimates.mu_semi_analytical);
     let _ = writeln!(
         out,
         "accuracy  a contact is crossed in {:.1} slide steps{}",
@@ -167,9 +167,9 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
     );
     material_line(
         out,
-        sl.excitation_hz,
-        sl.storage_at_excitation_mpa,
-        sl.tan_delta_at_excitation,
+        sl.estimates.excitation_hz,
+        sl.estimates.storage_at_excitation_mpa,
+        sl.estimates.tan_delta_at_excitation,
     );
     let _ = writeln!(
         out,
@@ -199,9 +199,9 @@ fn steady_lines(out: &mut String, st: &SteadySummary) {
     let _ = writeln!(
         out,
         "friction  µ_force {:.5}, µ_energy {:.5}; steady state in the surface frame",
-        st.mu_force, st.mu_energy
+        st.estimates.mu_force, st.estimates.mu_energy
     );
-    mu0_line(out, st.mu_semi_analytical);
+    mu0_line(out, st.estimates.mu_semi_analytical);
     let _ = writeln!(
         out,
         "accuracy  energy closure {:+.3} % (µ_energy against µ_force), {:.1} face elements across the narrowest \
@@ -212,9 +212,9 @@ fn steady_lines(out: &mut String, st: &SteadySummary) {
     );
     material_line(
         out,
-        st.excitation_hz,
-        st.storage_at_excitation_mpa,
-        st.tan_delta_at_excitation,
+        st.estimates.excitation_hz,
+        st.estimates.storage_at_excitation_mpa,
+        st.estimates.tan_delta_at_excitation,
     );
     let _ = writeln!(
         out,

@@ -49,8 +49,8 @@ fn sections(s: &RunSummary) -> Vec<(&'static str, Vec<Row>)> {
         results.splice(
             0..0,
             [
-                r("µ_force", format!("{:.5}", sl.mu_force)),
-                r("µ_energy", format!("{:.5}", sl.mu_energy)),
+                r("µ_force", format!("{:.5}", sl.estimates.mu_force)),
+                r("µ_energy", format!("{:.5}", sl.estimates.mu_energy)),
                 r(
                     "per-period µ_force",
                     sl.period_mu_force
@@ -61,13 +61,15 @@ fn sections(s: &RunSummary) -> Vec<(&'static str, Vec<Row>)> {
                 ),
                 r(
                     "µ0 (semi-analytical scaling, ×k³ unknown; ranks only)",
-                    format!("{:.5}", sl.mu_semi_analytical),
+                    format!("{:.5}", sl.estimates.mu_semi_analytical),
                 ),
                 r(
                     "E', tan δ at v/λ",
                     format!(
                         "{:.4} MPa, {:.4} at {:.4} Hz",
-                        sl.storage_at_excitation_mpa, sl.tan_delta_at_excitation, sl.excitation_hz
+                        sl.estimates.storage_at_excitation_mpa,
+                        sl.estimates.tan_delta_at_excitation,
+                        sl.estimates.excitation_hz
                     ),
                 ),
             ],
@@ -87,7 +89,10 @@ fn sections(s: &RunSummary) -> Vec<(&'static str, Vec<Row>)> {
             ),
             r(
                 "µ_energy against µ_force",
-                format!("{:+.2} %", 100.0 * (sl.mu_energy - sl.mu_force) / sl.mu_force),
+                format!(
+                    "{:+.2} %",
+                    100.0 * (sl.estimates.mu_energy - sl.estimates.mu_force) / sl.estimates.mu_force
+                ),
             ),
         ]);
         convergence.extend([
@@ -110,11 +115,11 @@ fn sections(s: &RunSummary) -> Vec<(&'static str, Vec<Row>)> {
         results.splice(
             0..0,
             [
-                r("µ_force", format!("{:.5}", st.mu_force)),
-                r("µ_energy", format!("{:.5}", st.mu_energy)),
+                r("µ_force", format!("{:.5}", st.estimates.mu_force)),
+                r("µ_energy", format!("{:.5}", st.estimates.mu_energy)),
                 r(
                     "µ0 (semi-analytical scaling, ×k³ unknown; ranks only)",
-                    format!("{:.5}", st.mu_semi_analytical),
+                    format!("{:.5}", st.estimates.mu_semi_analytical),
                 ),
             ],
         );
@@ -268,10 +273,13 @@ pub fn write(
 ) -> Result<(), AppError> {
     let s = &result.summary;
     let headline = match (&s.sliding, &s.steady_state) {
-        (Some(sl), _) => format!("µ_force {:.5}, µ_energy {:.5}", sl.mu_force, sl.mu_energy),
+        (Some(sl), _) => format!(
+            "µ_force {:.5}, µ_energy {:.5}",
+            sl.estimates.mu_force, sl.estimates.mu_energy
+        ),
         (None, Some(st)) => format!(
             "µ_force {:.5}, µ_energy {:.5} (steady state)",
-            st.mu_force, st.mu_energy
+            st.estimates.mu_force, st.estimates.mu_energy
         ),
         (None, None) => format!(
             "indentation: contact fraction {:.4}, h {:.4} µm",

@@ -36,12 +36,14 @@ pub struct WestergaardReference {
 /// estimate 0.0354); surface B at 25 °C 0.0269 in 12 steps and 0.0269 in 23.
 pub const MIN_STEPS_PER_CONTACT: f64 = 12.0;
 
-/// What a sliding run adds to `summary.json`.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct SlidingSummary {
-    /// µ from the reaction forces, over the last whole period.
+/// The friction estimates and the material at the excitation, shared by both procedures'
+/// summaries (flattened into `summary.json`: the same keys for both).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Estimates {
+    /// µ from the reaction forces (transient: over the last whole period).
     pub mu_force: f64,
-    /// µ from the dissipated energy, over the last whole period.
+    /// µ from the dissipated energy (transient: the last period's work; steady state: the
+    /// branches' work form `Σ ∮ Q_i : dE` per unit slide, with the interface's slip work).
     pub mu_energy: f64,
     /// The semi-analytical µ0 = π (E'/p̄) tan δ (h/λ)³.
     pub mu_semi_analytical: f64,
@@ -51,6 +53,14 @@ pub struct SlidingSummary {
     pub tan_delta_at_excitation: f64,
     /// Excitation frequency v/λ, Hz.
     pub excitation_hz: f64,
+}
+
+/// What a sliding run adds to `summary.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SlidingSummary {
+    /// µ_force, µ_energy, µ0 and the material at v/λ.
+    #[serde(flatten)]
+    pub estimates: Estimates,
     /// Steady state reached (else stopped at max_periods).
     pub steady: bool,
     /// Constant-speed periods slid.
@@ -101,18 +111,9 @@ impl SlidingSummary {
 /// sliding keys that apply, and its own accuracy and cost.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct SteadySummary {
-    /// µ from the contact forces (the top's reaction).
-    pub mu_force: f64,
-    /// µ from the branches' dissipation per unit slide (work form `Σ ∮ Q_i : dE`).
-    pub mu_energy: f64,
-    /// The semi-analytical µ0 = π (E'/p̄) tan δ (h/λ)³.
-    pub mu_semi_analytical: f64,
-    /// E' at f = v/λ and the temperature, MPa.
-    pub storage_at_excitation_mpa: f64,
-    /// tan δ at f = v/λ and the temperature.
-    pub tan_delta_at_excitation: f64,
-    /// Excitation frequency v/λ, Hz.
-    pub excitation_hz: f64,
+    /// µ_force, µ_energy, µ0 and the material at v/λ.
+    #[serde(flatten)]
+    pub estimates: Estimates,
     /// (µ_energy − µ_force)/µ_force: the discretisation's energy closure.
     pub closure_error: f64,
     /// The Coulomb interface's slip work as a part of µ_energy's (0 when frictionless).
@@ -136,10 +137,10 @@ pub struct SteadySummary {
     /// Seconds of the first solve when the fine columns were re-placed from the FE contact
     /// (0 otherwise); included in the run's wall time.
     pub first_placement_s: f64,
-    /// Newton iterations of the steady solve (the starting indentation's are in
     /// What the solve started from: `indentation` or `continuation` (the previous point of
     /// a sweep over temperatures or speeds, on the same mesh).
     pub start: &'static str,
+    /// Newton iterations of the steady solve (the starting indentation's are in
     /// `newton_iterations`).
     pub iterations: usize,
     /// GMRES iterations in all.
@@ -220,9 +221,9 @@ impl RunSummary {
         ];
         if let Some(s) = &self.sliding {
             values.extend([
-                ("mu_force", s.mu_force),
-                ("mu_energy", s.mu_energy),
-                ("mu_semi_analytical", s.mu_semi_analytical),
+                ("mu_force", s.estimates.mu_force),
+                ("mu_energy", s.estimates.mu_energy),
+                ("mu_semi_analytical", s.estimates.mu_semi_analytical),
                 ("allse", s.allse),
                 ("allcd", s.allcd),
                 ("allfd", s.allfd),
@@ -236,8 +237,8 @@ impl RunSummary {
         }
         if let Some(s) = &self.steady_state {
             values.extend([
-                ("mu_force", s.mu_force),
-                ("mu_energy", s.mu_energy),
+                ("mu_force", s.estimates.mu_force),
+                ("mu_energy", s.estimates.mu_energy),
                 ("closure_error", s.closure_error),
             ]);
         }

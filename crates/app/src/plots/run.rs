@@ -68,7 +68,7 @@ pub fn mu_history(result: &RunResult, period_um: f64) -> Option<Figure> {
     Some(Figure {
         title: format!(
             "µ_force over time: {:.5} (µ_energy {:.5})",
-            sliding.mu_force, sliding.mu_energy
+            sliding.estimates.mu_force, sliding.estimates.mu_energy
         ),
         x_label: "time (s)".into(),
         log_x: false,

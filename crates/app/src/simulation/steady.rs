@@ -9,7 +9,7 @@ use postproc::contact_patch::summarize;
 use super::face::{self, FacePlacement};
 use super::Simulation;
 use crate::error::AppError;
-use crate::output::{RunResult, SteadySummary};
+use crate::output::{Estimates, RunResult, SteadySummary};
 use crate::wiring;
 
 impl Simulation {
@@ -105,12 +105,14 @@ impl Simulation {
             .map(|p| p.right - p.left)
             .fold(f64::INFINITY, f64::min);
         let steady = SteadySummary {
-            mu_force: report.mu_force,
-            mu_energy: report.mu_energy,
-            mu_semi_analytical: semi.mu(contact.penetration_um),
-            storage_at_excitation_mpa: semi.storage_mpa,
-            tan_delta_at_excitation: semi.tan_delta,
-            excitation_hz: f,
+            estimates: Estimates {
+                mu_force: report.mu_force,
+                mu_energy: report.mu_energy,
+                mu_semi_analytical: semi.mu(contact.penetration_um),
+                storage_at_excitation_mpa: semi.storage_mpa,
+                tan_delta_at_excitation: semi.tan_delta,
+                excitation_hz: f,
+            },
             closure_error: (report.mu_energy - report.mu_force) / report.mu_force,
             interface_share: {
                 let total = report.dissipation_force + report.interface_dissipation_force;
