@@ -120,8 +120,22 @@ fn assign(dofs: &DofMap, node: usize, v: [f64; 2], out: &mut [f64]) {
 
 /// The periodic interpolation kernel of `n` uniform samples at `tau` samples from a node:
 /// `(1/n)[1 + 2 Σ_{k=1}^{⌈n/2⌉−1} cos(2πkτ/n) + cos(πτ) (n even)]`; 1 at τ = 0, 0 at the other
-/// nodes.
+/// nodes. In closed form `sin(πτ) / (n sin(πτ/n))` for odd `n` and `sin(πτ) / (n tan(πτ/n))`
+/// for even `n` (the periodic sinc); within 1e−6 of a multiple of `n`, where both vanish, the
+/// sum itself ([`dirichlet_sum`]).
 fn dirichlet(n: usize, tau: f64) -> f64 {
+    let nf = n as f64;
+    let x = std::f64::consts::PI * tau / nf;
+    let s = x.sin();
+    if s.abs() < 1e-6 {
+        return dirichlet_sum(n, tau);
+    }
+    let denominator = if n.is_multiple_of(2) { nf * s / x.cos() } else { nf * s };
+    (std::f64::consts::PI * tau).sin() / denominator
+}
+
+/// [`dirichlet`] as its sum of `⌈n/2⌉` cosines.
+fn dirichlet_sum(n: usize, tau: f64) -> f64 {
     let nf = n as f64;
     let mut sum = 1.0;
     for k in 1..n.div_ceil(2) {
@@ -138,6 +152,28 @@ mod tests {
     use super::*;
     use crate::dofs::TopCondition;
     use crate::mesh::MeshSettings;
+
+    /// The closed-form kernel equals its sum of cosines, odd and even `n`, at fractional
+    /// shifts, at the nodes and next to a multiple of `n`.
+    #[test]
+    fn closed_form_kernel_is_the_sum() {
+        for n in [2usize, 3, 7, 8, 64, 400, 401] {
+            for tau in [
+                0.0,
+                0.3,
+                -0.3,
+                1.0,
+                2.5,
+                -7.25,
+                n as f64 - 1e-9,
+                n as f64 + 0.37,
+                3.0 * n as f64 + 1e-7,
+            ] {
+                let (a, b) = (dirichlet(n, tau), dirichlet_sum(n, tau));
+                assert!((a - b).abs() < 1e-9, "n {n}, τ {tau}: {a} against {b}");
+            }
+        }
+    }
 
     /// A band-limited periodic field is translated exactly by any shift (the trigonometric row
     /// interpolants; the hanging nodes follow their masters).
