@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use crate::element::{q4_element_with, ElementOutput, Request};
+use crate::element::{q4_element_with, stress_forces, ElementOutput, Request};
 use crate::error::FeError;
 use crate::model::{CellModel, Evaluation};
 use crate::sparse::CscMatrix;
@@ -79,5 +79,33 @@ impl CellModel {
             );
         }
         Ok(eval)
+    }
+
+    /// Adds `scale ∫ Bᵀ vec(P)` of the symmetric in-plane stress `stress(element, gp)` =
+    /// (S11, S22, S12) over every element at displacements `u` (`P = F S`, or `S` under small
+    /// kinematics) to `residual`: computed in parallel and scattered in element order.
+    pub(crate) fn add_stress_forces(
+        &self,
+        u: &[f64],
+        stress: &(dyn Fn(usize, usize) -> [f64; 3] + Sync),
+        scale: f64,
+        residual: &mut [f64],
+    ) {
+        let small = self.law.kinematics() == crate::constitutive::Kinematics::Small;
+        let forces: Vec<[f64; 8]> = self
+            .geometry
+            .par_iter()
+            .zip(self.element_scatter.par_iter())
+            .enumerate()
+            .map(|(e, (el, sc))| {
+                let mut ul = [0.0; 8];
+                sc.gather(u, &mut ul);
+                let f = stress_forces(el, &ul, small, |gp| stress(e, gp));
+                std::array::from_fn(|i| scale * f[i])
+            })
+            .collect();
+        for (f, sc) in forces.iter().zip(&self.element_scatter) {
+            sc.add(f, None, residual, None);
+        }
     }
 }

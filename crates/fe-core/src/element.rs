@@ -434,10 +434,77 @@ fn finish(mut out: ElementOutput, want_tangent: bool) -> Result<ElementOutput, P
     Ok(out)
 }
 
+/// `∫ Bᵀ vec(P)` of one element at nodal displacements `u` for a symmetric in-plane second
+/// Piola–Kirchhoff stress `stress(gp)` = (S11, S22, S12) given at each Gauss point:
+/// `P = F S` at finite strain, `P = S` under small kinematics (µm·MPa). The nodal forces of a
+/// stress that does not come from the law (the steady state's memory stress).
+pub fn stress_forces(
+    geometry: &ElementGeometry,
+    u: &[f64; 8],
+    small: bool,
+    stress: impl Fn(usize) -> [f64; 3],
+) -> SVector<f64, 8> {
+    let uv = SVector::<f64, 8>::from_column_slice(u);
+    let mut forces = SVector::<f64, 8>::zeros();
+    for gp in 0..4 {
+        let b = &geometry.b[gp];
+        let [s11, s22, s12] = stress(gp);
+        let s = Matrix2::new(s11, s12, s12, s22);
+        let p = if small {
+            s
+        } else {
+            let h = b * uv;
+            Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]) * s
+        };
+        let pv = SVector::<f64, 4>::new(p[(0, 0)], p[(0, 1)], p[(1, 0)], p[(1, 1)]);
+        forces += geometry.det[gp] * b.transpose() * pv;
+    }
+    forces
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::constitutive::IsochoricResponse;
+
+    /// The forces of the law's own stress `S = F⁻¹ P` are the element's isochoric residual
+    /// (the law with no volumetric energy: K = 0, full integration).
+    #[test]
+    fn stress_forces_of_the_laws_stress_are_its_residual() {
+        let law = TestNeoHooke { c10: 0.7, k: 0.0 };
+        let coords = [[0.0, 0.0], [1.2, 0.1], [1.1, 0.9], [-0.1, 1.0]];
+        let u = [0.03, -0.02, 0.05, 0.01, -0.04, 0.06, 0.02, -0.03];
+        let geometry = ElementGeometry::new(&coords);
+        let out = q4_element_with(
+            &geometry,
+            &u,
+            &law,
+            Volumetric::Full,
+            0.0,
+            &[],
+            &mut [],
+            Request {
+                tangent: false,
+                energies: false,
+            },
+        )
+        .unwrap();
+        let uv = SVector::<f64, 8>::from_column_slice(&u);
+        let forces = stress_forces(&geometry, &u, false, |gp| {
+            let h = geometry.b[gp] * uv;
+            let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
+            let p = law.isochoric(&f, 0.0, &[], &mut []).unwrap().stress;
+            let s = f.try_inverse().unwrap() * p;
+            [s[(0, 0)], s[(1, 1)], 0.5 * (s[(0, 1)] + s[(1, 0)])]
+        });
+        let scale = out.residual.norm();
+        assert!(scale > 1e-3);
+        assert!(
+            (forces - out.residual).norm() < 1e-12 * scale,
+            "{forces} against {}",
+            out.residual
+        );
+    }
 
     /// Compressible neo-Hookean test law in invariant form, Finite kinematics.
     struct TestNeoHooke {

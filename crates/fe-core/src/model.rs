@@ -216,6 +216,11 @@ impl CellModel {
         self.assembly_seconds
     }
 
+    /// Books `seconds` of assembly done outside [`CellModel::evaluate`].
+    pub(crate) fn add_assembly_seconds(&mut self, seconds: f64) {
+        self.assembly_seconds += seconds;
+    }
+
     /// Where the surface sits when shifted by `shift` µm.
     pub fn placement(&self, shift: f64) -> Placement {
         Placement { shift, lift: self.lift }

@@ -145,7 +145,8 @@ pub struct SteadySummary {
     pub iterations: usize,
     /// GMRES iterations in all.
     pub linear_iterations: usize,
-    /// Residual evaluations (two element passes each).
+    /// Residual evaluations (one element pass each in GMRES, two where the local tangent is
+    /// assembled too).
     pub residual_evaluations: usize,
     /// Final ‖R‖₂/(p̄ W).
     pub relative_residual: f64,

@@ -121,6 +121,29 @@ impl Memory {
         }
     }
 
+    /// Sets `M = 0` (not proportional) at every point, so that an evaluation gives the
+    /// instantaneous part `S_iso` alone (the single-pass residual, `super::smooth_residual`).
+    pub fn clear(&self, state: &mut CellState) {
+        for row in &self.rows {
+            for &(e, gp) in &row.points {
+                let o = offset(state, e, gp);
+                state.history_committed[o + slot::MEMORY..o + slot::MEMORY + 3].fill(0.0);
+                state.history_committed[o + slot::PROPORTIONAL] = 0.0;
+            }
+        }
+    }
+
+    /// The memory stress `M` (11, 22, 12) at point `gp` of element `e` in the committed
+    /// history of `state` (after [`Memory::update`]).
+    pub fn stress_at(state: &CellState, e: usize, gp: usize) -> [f64; 3] {
+        let o = offset(state, e, gp) + slot::MEMORY;
+        [
+            state.history_committed[o],
+            state.history_committed[o + 1],
+            state.history_committed[o + 2],
+        ]
+    }
+
     /// Sets every point to the proportional mode with factor `g`.
     pub fn set_proportional(&self, state: &mut CellState, g: f64) {
         for row in &self.rows {

@@ -119,7 +119,8 @@ pub struct SteadyReport {
     pub iterations: usize,
     /// GMRES iterations in all.
     pub linear_iterations: usize,
-    /// Residual evaluations (two element passes each).
+    /// Residual evaluations (one element pass each in GMRES, two where the local tangent is
+    /// assembled too).
     pub residual_evaluations: usize,
     /// Augmented-Lagrange updates.
     pub augmentations: usize,
@@ -420,12 +421,46 @@ struct TrialResidual<'a, 'b> {
 impl Residual for TrialResidual<'_, '_> {
     /// The smooth part: `R` less the contact face's forces (linearised exactly instead).
     fn residual(&mut self, u: &[f64], r: &mut [f64]) -> Result<(), FeError> {
-        evaluate(self.model, self.memory, self.state, &self.step, u, r, None)?;
-        let mut rc = vec![0.0; u.len()];
-        contact_part(self.model, self.state, &self.step, u, &mut rc, None);
-        r.iter_mut().zip(&rc).for_each(|(a, b)| *a -= b);
-        Ok(())
+        smooth_residual(self.model, self.memory, self.state, &self.step, u, r)
     }
+}
+
+/// `R(u)` less the contact face in one element pass: the elements with `M = 0` give the
+/// instantaneous stress's forces and the trial `S_iso`, from which the rows' memory follows,
+/// and the memory stress's forces `−∫ Bᵀ vec(F M)` are added after (`R` is linear in `M` at a
+/// given `u`, and `S_iso` does not depend on it), with the top's load. The same residual as
+/// [`evaluate`] less [`contact_part`], which takes two element passes and two face passes.
+fn smooth_residual(
+    model: &mut CellModel,
+    memory: &Memory,
+    state: &mut CellState,
+    step: &StepLoad,
+    u: &[f64],
+    r: &mut [f64],
+) -> Result<(), FeError> {
+    debug_assert!(
+        step.face_forces.is_none() && step.offset.is_none(),
+        "no face forces in the steady state"
+    );
+    memory.clear(state);
+    r.iter_mut().for_each(|v| *v = 0.0);
+    model.law.prepare_time_step(step.dt);
+    let start = Instant::now();
+    let assembled = model.assemble_elements(state, step.dt, u, r, None, false, None);
+    let mut seconds = start.elapsed().as_secs_f64();
+    if assembled.is_ok() {
+        memory.update(state);
+        let start = Instant::now();
+        let committed: &CellState = state;
+        model.add_stress_forces(u, &|e, gp| Memory::stress_at(committed, e, gp), -1.0, r);
+        seconds += start.elapsed().as_secs_f64();
+        if let Some(t) = model.dofs.top_vertical {
+            r[t] += step.load;
+        }
+    }
+    // The element passes are assembly, as in `CellModel::evaluate`; the rows' memory is not.
+    model.add_assembly_seconds(seconds);
+    assembled.map(|_| ())
 }
 
 /// The contact face's residual at `u` (the surface gauged) and, with `tangent`, its tangent at
