@@ -22,8 +22,9 @@ scripts/render-report.sh "$work/default" "$work/png" >/dev/null
 mkdir -p docs/images
 cp "$work/png/"{mu_history,contact_pressure,deformed_face}.png docs/images/
 cp "$work/png/report.png" docs/images/report.png
+browser=$(command -v chromium || command -v chromium-browser || command -v google-chrome)
 render() { # render SVG PNG
-    "$(command -v chromium)" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+    "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars \
         --screenshot="$2" --window-size=900,"$(grep -o 'height="[0-9]*"' "$1" | head -1 | tr -dc 0-9)" \
         "file://$1" 2>/dev/null
     [ -s "$2" ]

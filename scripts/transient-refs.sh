@@ -1,5 +1,6 @@
 #!/bin/bash
-# Transient references for the steady state (docs/steady-state.md, "Against the transient"):
+# Transient references for the steady state (docs/steady-state.md, the table of the steady
+# state against the transient):
 # the shipped paper scenes with the study's 0.2 s ramp at each given contact size H and slide
 # increment DS, one run at a time; appends "NAME H DS rc wall_s mu_force mu_energy" to
 # OUT/rows.txt.
@@ -8,7 +9,9 @@
 set -u
 bin=${1:?usage: transient-refs.sh BIN OUT < cells}
 out=${2:?usage: transient-refs.sh BIN OUT < cells}
+bin=$(realpath "$bin")
 mkdir -p "$out"
+out=$(realpath "$out")
 cd "$(dirname "$0")/.."
 while read -r name h ds; do
   [ -z "$name" ] && continue

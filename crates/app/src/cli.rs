@@ -29,8 +29,8 @@ use material::prony_fit::FitTarget;
 Each subcommand's --help shows its own examples."
 )]
 pub struct Cli {
-    /// Log progress (-v: info, -vv: every sliding step with its force, contact and top
-    /// displacement, and every Newton iteration) to stderr.
+    /// More logs on stderr (-v: info, -vv: every sliding step with its force, contact and top
+    /// displacement, and every Newton iteration); progress shows without it.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     pub verbose: u8,
     /// No progress and no warnings: only errors (and the results a command prints).
@@ -47,7 +47,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a scene (or, without one, the built-in default scene) and write its results.
     ///
-    /// Writes DIR/summary.json and DIR/contact_pressure.csv and prints a short summary.
+    /// Writes DIR/summary.json, DIR/report.html (and .md) with its plots, the CSV tables and
+    /// ParaView files (DIR/run.pvd), and prints a short summary.
     /// Ctrl-C or SIGTERM while sliding writes DIR/checkpoint.bin at the end of the step and
     /// stops (exit code 130); `hysfric run SCENE --resume DIR` continues it to the same result.
     #[command(after_help = "Examples:

@@ -187,7 +187,12 @@ fn run_resolved(
     } else {
         (simulation.run_kept(Some(keep))?, None)
     };
-    refuse_non_finite(&result)?;
+    if let Err(e) = refuse_non_finite(&result) {
+        // The field snapshots written while it ran go too: nothing but the failure is left.
+        let _ = crate::output::fields::clear(dir);
+        let _ = std::fs::remove_file(dir.join(crate::output::fields::PVD_FILE));
+        return Err(e);
+    }
     let mut written = write_run(dir, &result)?;
     let snapshots = crate::output::fields::count(dir);
     if snapshots > 0 {

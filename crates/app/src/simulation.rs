@@ -127,7 +127,7 @@ impl Simulation {
             dir,
             self.scene.output.vtk_every,
             self.model.surface.period(),
-            0.5 * s.speed * s.acceleration_time,
+            acceleration_distance(s),
             resumed,
         ))
     }
@@ -196,7 +196,10 @@ impl Simulation {
                     self.start.elapsed().as_secs_f64()
                 ));
                 if let Some(f) = fields.as_mut() {
-                    f.snapshot(&self.model, &state, self.scene.loading.indentation_time_s, &[])?;
+                    // Field output never stops a run: a snapshot that cannot be written warns.
+                    if let Err(e) = f.snapshot(&self.model, &state, self.scene.loading.indentation_time_s, &[]) {
+                        tracing::warn!("could not write the indentation's field snapshot: {e}");
+                    }
                 }
                 indentation_view = (self.model.contact_nodes(&state), surface_line(&self.model, &state));
                 (state, report, None)
@@ -208,7 +211,9 @@ impl Simulation {
             let (slid_state, sr) = self.slide(begin, &report, &s, keep.as_ref(), fields.as_mut())?;
             if let Some(f) = fields.as_mut() {
                 let time = sr.history.samples.last().map_or(0.0, |x| x.time_s);
-                f.finish(&self.model, &slid_state, time)?;
+                if let Err(e) = f.finish(&self.model, &slid_state, time) {
+                    tracing::warn!("could not write the last field snapshot: {e}");
+                }
             }
             state = slid_state;
             report.steps += sr.steps;
@@ -242,7 +247,7 @@ impl Simulation {
             indentation_nodes: indentation_view.0,
             surface_line: surface_line(&self.model, &state),
             indentation_surface_line: indentation_view.1,
-            steady_from_um: 0.5 * s.speed * s.acceleration_time,
+            steady_from_um: acceleration_distance(&s),
         })
     }
 
@@ -467,6 +472,17 @@ impl Simulation {
             );
         }
         Ok(summary)
+    }
+}
+
+/// The slide of the acceleration ramp, `v t_acc / 2` (µm; 0 for an indentation, whose
+/// settings have no speed).
+fn acceleration_distance(s: &SlidingSettings) -> f64 {
+    let d = 0.5 * s.speed * s.acceleration_time;
+    if d.is_finite() {
+        d
+    } else {
+        0.0
     }
 }
 

@@ -519,6 +519,8 @@ fn a_fresh_run_leaves_no_stale_file() {
         !dir.path().join("r/deformed_profile.csv").exists(),
         "the spectral run's profile is stale"
     );
+    assert!(!dir.path().join("r/deformed_profile.svg").exists(), "so is its plot");
+    assert!(dir.path().join("r/run.pvd").exists() && dir.path().join("r/vtk/cell_0000.vtu").exists());
     assert!(dir.path().join("r/notes.txt").exists(), "a user's file is left alone");
 }
 
@@ -675,10 +677,8 @@ fn sweep_over_temperatures_continues_close_steady_points() {
     assert_eq!(far["start"], "indentation", "−35 °C is 8× stiffer than 20 °C");
     assert_eq!(close["scene"]["temperature_c"], 20.0);
     let patches = &first["scene"]["mesh"]["face_patches_um"];
-    assert!(
-        patches.as_array().is_some_and(|p| p.len() >= 3),
-        "one face for the chain: {patches}"
-    );
+    // One face for the chain: the union of the points' patches (A's contacts nest: one).
+    assert!(patches.as_array().is_some_and(|p| !p.is_empty()), "{patches}");
     assert_eq!(patches, &far["scene"]["mesh"]["face_patches_um"]);
     // The continued point alone, from its resolved scene: the same µ.
     let manifest: serde_json::Value =

@@ -220,18 +220,22 @@ fn a_transient_run_writes_fields_plots_and_a_report_that_agree_with_its_summary(
     assert!(sp[3 * top].abs() < 0.1 && sp[3 * top + 1].abs() < 1e-9);
 
     // Plots: XML with their axes and series.
-    for (file, texts) in [
+    // (file, texts, solid series: dashed ones are drawn as short dashes, points as circles)
+    for (file, texts, solid) in [
         (
             "mu_history.svg",
             vec!["time (s)", "µ_force per step", "period means", "steady window"],
+            1,
         ),
         (
             "contact_pressure.svg",
             vec!["contact pressure (MPa)", "end of indentation", "Westergaard"],
+            2,
         ),
         (
             "deformed_face.svg",
             vec!["y (µm)", "rubber face (deformed)", "rigid surface"],
+            1,
         ),
     ] {
         let svg = std::fs::read_to_string(run.join(file)).unwrap();
@@ -240,8 +244,20 @@ fn a_transient_run_writes_fields_plots_and_a_report_that_agree_with_its_summary(
         for t in texts {
             assert!(text.contains(t), "{file} lacks '{t}'");
         }
-        let lines = doc.descendants().filter(|n| n.has_tag_name("polyline")).count();
-        assert!(lines >= 2, "{file}: {lines} polylines");
+        // The series are polylines of many points (axes and ticks are two-point ones).
+        let series = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .filter(|n| {
+                n.attribute("points")
+                    .is_some_and(|p| p.split_whitespace().count() >= 20)
+            })
+            .count();
+        assert!(series >= solid, "{file}: {series} series drawn");
+        if file == "mu_history.svg" {
+            let dots = doc.descendants().filter(|n| n.has_tag_name("circle")).count();
+            assert!(dots >= 2, "the period means: {dots} dots");
+        }
     }
 
     // The report holds the summary's µ and embeds the plots.

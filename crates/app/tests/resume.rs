@@ -7,14 +7,17 @@ use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-/// The default scene at the 1 µm preview mesh: two periods, 100 sliding steps, a few seconds.
-const SCENE: [&str; 6] = [
+/// The default scene at the 1 µm preview mesh: two periods, 100 sliding steps, a few seconds;
+/// a field snapshot every 7 steps, between the checkpoints every 10.
+const SCENE: [&str; 8] = [
     "--set",
     "mesh.contact_size_um=1.0",
     "--set",
     "loading.max_periods=2",
     "--set",
     "output.checkpoint_every=10",
+    "--set",
+    "output.vtk_every=7",
 ];
 
 fn hysfric(args: &[&str], dir: &Path) -> std::process::Output {
@@ -119,13 +122,25 @@ fn interrupted_runs_resume_to_the_same_result() {
             file(&run, "vtk/cell_0000.vtu"),
             file(&dir.join("whole"), "vtk/cell_0000.vtu")
         );
-        // The last snapshot too, dissipation field included: the checkpoint carries the
-        // per-period record, so nothing before the stop is lost.
-        assert_eq!(
-            file(&run, "vtk/cell_0001.vtu"),
-            file(&dir.join("whole"), "vtk/cell_0001.vtu"),
-            "{out}"
-        );
+        // Every snapshot too, dissipation field included: the checkpoint carries the
+        // per-period record and the snapshot count (those after it are written again).
+        let cells = |d: &Path| {
+            let mut v: Vec<String> = std::fs::read_dir(d.join("vtk"))
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            v.sort();
+            v
+        };
+        assert_eq!(cells(&run), cells(&dir.join("whole")), "{out}");
+        assert!(cells(&run).len() > 10, "snapshots every 7 steps");
+        for name in cells(&run) {
+            assert_eq!(
+                file(&run, &format!("vtk/{name}")),
+                file(&dir.join("whole"), &format!("vtk/{name}")),
+                "{out}: {name}"
+            );
+        }
     }
 
     // A checkpoint is refused for another scene, and without one there is nothing to resume.

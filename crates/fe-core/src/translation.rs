@@ -158,6 +158,9 @@ mod tests {
     #[test]
     fn closed_form_kernel_is_the_sum() {
         for n in [2usize, 3, 7, 8, 64, 400, 401] {
+            // Near a multiple of n: inside the sum's fallback (1e−9) and just outside it, where
+            // the closed form is evaluated at a small sine (1e−4 of a sample: sin ≈ 3e−4/n).
+            let nf = n as f64;
             for tau in [
                 0.0,
                 0.3,
@@ -165,9 +168,11 @@ mod tests {
                 1.0,
                 2.5,
                 -7.25,
-                n as f64 - 1e-9,
-                n as f64 + 0.37,
-                3.0 * n as f64 + 1e-7,
+                nf - 1e-9,
+                nf + 0.37,
+                3.0 * nf + 1e-7,
+                nf + 1e-4,
+                2.0 * nf - 1e-3,
             ] {
                 let (a, b) = (dirichlet(n, tau), dirichlet_sum(n, tau));
                 assert!((a - b).abs() < 1e-9, "n {n}, τ {tau}: {a} against {b}");

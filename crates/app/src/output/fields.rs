@@ -13,8 +13,9 @@
 //! `on_face` (1 on it). Cells: `cauchy_stress_mpa` (xx, yy, zz, xy, yz, xz),
 //! `pressure_mpa` (−tr σ/3), `von_mises_mpa`, and `dissipation_mj_m3`: the viscous
 //! dissipation per reference volume (MPa = MJ/m³) over the last whole period of steady
-//! sliding (the acceleration's share before the first period ends; 0 at the end of the
-//! indentation; in the steady-state procedure, one period of the steady state). The
+//! sliding (before the first period ends, what the period being slid has dissipated so far;
+//! 0 at the end of the indentation; in the steady-state procedure, one period of the steady
+//! state). The
 //! per-period record ([`FieldBins`]) is kept in the checkpoint, so a resumed run writes the
 //! same fields as the uninterrupted one.
 
@@ -148,6 +149,9 @@ pub struct FieldBins {
     pub current: (i64, Vec<f64>),
     /// The last whole period's.
     pub complete: Option<Vec<f64>>,
+    /// Snapshots written when the checkpoint was taken (a resumed run drops later ones, which
+    /// it writes again).
+    pub snapshots: usize,
 }
 
 /// The `.vtu` series of one run and its per-period dissipation record.
@@ -216,6 +220,7 @@ impl FieldSeries {
             zeros = vec![0.0; model.mesh.elements.len()];
             &zeros
         };
+        let mut listed = Vec::with_capacity(2);
         for (part, name, grid) in [
             (0, format!("cell_{k:04}.vtu"), cell_grid(model, state, dissipation)?),
             (1, format!("surface_{k:04}.vtu"), surface_grid(model, state, 1024)),
@@ -225,12 +230,14 @@ impl FieldSeries {
                 tracing::warn!("{name}: {non_finite} non-finite field values written as 0");
             }
             write_atomic(&vtk.join(&name), &text)?;
-            self.entries.push(PvdEntry {
+            listed.push(PvdEntry {
                 time_s,
                 part,
                 file: format!("{VTK_DIR}/{name}"),
             });
         }
+        // Listed only once both files are there.
+        self.entries.extend(listed);
         self.written += 1;
         write_atomic(&self.dir.join(PVD_FILE), &pvd(&self.entries))
     }
@@ -272,7 +279,7 @@ impl FieldSeries {
     /// has just ended, else the last complete one (before any, what was booked so far).
     fn period_dissipation(&self, slid_um: f64) -> Vec<f64> {
         let end = self.steady_from_um + (self.bin.0 + 1) as f64 * self.period_um;
-        if self.bin.0 >= 0 && (slid_um - end).abs() <= 1e-6 * self.period_um {
+        if self.bin.0 >= 0 && slid_um >= end - 1e-6 * self.period_um {
             return self.bin.1.clone();
         }
         self.complete.clone().unwrap_or_else(|| self.bin.1.clone())
@@ -295,6 +302,19 @@ impl FieldSeries {
         if let Some(b) = bins {
             self.bin = b.current;
             self.complete = b.complete;
+            if b.snapshots < self.written {
+                // Snapshots after the checkpoint: the resumed run writes them again.
+                self.entries.truncate(2 * b.snapshots);
+                for k in b.snapshots..self.written {
+                    for part in ["cell", "surface"] {
+                        let _ = std::fs::remove_file(self.dir.join(VTK_DIR).join(format!("{part}_{k:04}.vtu")));
+                    }
+                }
+                self.written = b.snapshots;
+                if let Err(e) = write_atomic(&self.dir.join(PVD_FILE), &pvd(&self.entries)) {
+                    tracing::warn!("could not rewrite {PVD_FILE}: {e}");
+                }
+            }
         }
     }
 
@@ -303,6 +323,7 @@ impl FieldSeries {
         FieldBins {
             current: self.bin.clone(),
             complete: self.complete.clone(),
+            snapshots: self.written,
         }
     }
 

@@ -26,7 +26,10 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> AppError + '_ {
 
 /// Writes `text` to `path` atomically (temporary file + rename).
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), AppError> {
-    let tmp = path.with_extension("partial");
+    // `report.md` and `report.html` must not share a temporary name.
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    let tmp = path.with_file_name(name);
     std::fs::write(&tmp, text).map_err(io(&tmp))?;
     std::fs::rename(&tmp, path).map_err(io(path))
 }

@@ -10,8 +10,8 @@ use super::{write_atomic, RunResult, RunSummary, MIN_STEPS_PER_CONTACT};
 use crate::error::AppError;
 use crate::scene::Scene;
 
-/// One row of a report table: a label, a value and, where there is one, what it is checked
-/// against.
+/// One row of a report table: a label and its value (with what it is checked against, where
+/// there is a check, in the value's text).
 type Row = (String, String);
 
 /// The report's sections, as rows, in order.

@@ -10,7 +10,7 @@
 //!
 //! `dµ/d ln v` comes from the small-strain spectral estimate at `v/1.25` and `1.25 v` (two
 //! solves, 0.1–1 s). The indicator leaves out inertia and the snap of a compliant block over a
-//! single asperity (docs/paper-study.md, "Surface B and the block height"), which the transient shows.
+//! single asperity (docs/paper-study.md, "Surface B, A+B and the block height"), which the transient shows.
 
 use material::linear_viscoelastic::LinearViscoelastic;
 

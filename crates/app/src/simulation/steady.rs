@@ -164,11 +164,11 @@ impl Simulation {
     }
 }
 
-/// The steady-state settings of a scene: its Newton tolerance and iteration limit, and the
-/// starting indentation's settings.
 /// The relative residual tolerance of the steady state's starting indentation.
 const START_TOLERANCE: f64 = 1e-5;
 
+/// The steady-state settings of a scene: its Newton tolerance and iteration limit, and the
+/// starting indentation's settings.
 pub(crate) fn steady_settings(scene: &crate::scene::Scene) -> SteadySettings {
     SteadySettings {
         relative_tolerance: scene.numerics.relative_tolerance,

@@ -117,8 +117,15 @@ pub fn collect(manifest: &Manifest, dir: &Path) -> Result<Collection, AppError> 
     write_atomic(&dir.join("table.md"), &md)?;
     write_atomic(&dir.join("table.csv"), &csv)?;
     let plot = mu_temperature(&points).map(|f| render(&f));
-    if let Some(svg) = &plot {
-        write_atomic(&dir.join("mu_temperature.svg"), svg)?;
+    let plot_file = dir.join("mu_temperature.svg");
+    match &plot {
+        Some(svg) => write_atomic(&plot_file, svg)?,
+        // An earlier collection's plot of other tasks must not stay.
+        None if plot_file.exists() => std::fs::remove_file(&plot_file).map_err(|source| AppError::Io {
+            path: plot_file,
+            source,
+        })?,
+        None => {}
     }
     write_atomic(&dir.join("report.html"), &sweep_report(dir, &runs, plot.as_deref()))?;
     Ok(Collection {

@@ -113,13 +113,35 @@ fn shared_face(file: &std::path::Path, overrides: &[String], axis: Axis, values:
     if patches.is_empty() {
         return None;
     }
+    let patches = union(patches);
     let list: Vec<String> = patches.iter().map(|[l, r]| format!("({l:?}, {r:?})")).collect();
     Some(format!("mesh.face_patches_um=Some([{}])", list.join(", ")))
+}
+
+/// The union of `patches` as sorted, disjoint intervals.
+fn union(mut patches: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    patches.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let mut merged: Vec<[f64; 2]> = Vec::with_capacity(patches.len());
+    for p in patches {
+        match merged.last_mut() {
+            Some(last) if p[0] <= last[1] => last[1] = last[1].max(p[1]),
+            _ => merged.push(p),
+        }
+    }
+    merged
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn overlapping_patches_merge() {
+        assert_eq!(
+            union(vec![[3.0, 4.0], [-1.0, 1.0], [0.5, 2.0], [3.5, 3.7]]),
+            vec![[-1.0, 2.0], [3.0, 4.0]]
+        );
+    }
 
     #[test]
     fn point_names_and_settings() {
@@ -151,7 +173,9 @@ mod tests {
         )
         .unwrap();
         let patches = scene.mesh.face_patches_um.unwrap();
-        assert!(patches.len() >= 2, "both points' patches: {patches:?}");
+        // A's contact at −35 °C lies inside its contact at 25 °C: one patch, the wider.
+        assert_eq!(patches.len(), 1, "{patches:?}");
+        assert!(patches[0].1 - patches[0].0 > 30.0, "{patches:?}");
         let transient = tasks(&files, &[], Some((Axis::Speed, &[1.0, 10.0]))).unwrap();
         assert!(transient.iter().all(|t| t.chain.is_none() && t.extra.len() == 1));
         assert!(tasks(&files, &[], Some((Axis::Speed, &[0.0]))).is_err());
