@@ -11,8 +11,9 @@ use crate::error::AppError;
 use crate::output::{write_atomic, HYSFRIC_VERSION};
 use crate::scene::Scene;
 
-/// Names of the study directory's own entries, which no task directory may take.
-const RESERVED: [&str; 8] = [
+/// Names of the study directory's own entries, which no task directory may take (nor any
+/// name ending in `.partial`, the atomic writes' temporary files).
+const RESERVED: [&str; 9] = [
     "scenes",
     "logs",
     "manifest.json",
@@ -20,8 +21,14 @@ const RESERVED: [&str; 8] = [
     "table.csv",
     "jobs.txt",
     "sweep.sbatch",
-    "table.partial",
+    "report.html",
+    "mu_temperature.svg",
 ];
+
+/// Whether a task may not be named `name`.
+fn reserved(name: &str) -> bool {
+    RESERVED.contains(&name) || name.ends_with(".partial")
+}
 
 /// The manifest's format version; a manifest of another format is refused.
 pub const MANIFEST_FORMAT: u32 = 1;
@@ -119,7 +126,7 @@ impl Manifest {
                 None => stem,
             };
             let all: Vec<String> = overrides.iter().chain(&spec.extra).cloned().collect();
-            let name = if !RESERVED.contains(&stem.as_str()) && names.insert(stem.clone()) {
+            let name = if !reserved(&stem) && names.insert(stem.clone()) {
                 stem
             } else {
                 format!("{stem}-{index:04}")
