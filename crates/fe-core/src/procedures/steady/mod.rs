@@ -715,3 +715,173 @@ impl Newton<'_, '_> {
         Ok((du, iterations))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix2, Matrix4};
+
+    use super::*;
+    use crate::constitutive::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, VolumetricResponse};
+    use crate::contact_law::{ContactLaw, NormalResponse};
+    use crate::dofs::TopCondition;
+    use crate::element::Volumetric;
+    use crate::mesh::{CellMesh, MeshSettings};
+    use crate::model::CellParts;
+    use crate::rough_surface::RoughSurface;
+    use crate::MaxwellBranches;
+
+    /// Small-strain isotropic rubber (`σ = 2G dev ε` in plane strain, `U = K/2 (J − 1)²`)
+    /// with two Maxwell branches: all the steady state needs of a law.
+    struct TwoBranches;
+    impl Constitutive for TwoBranches {
+        fn name(&self) -> String {
+            "two branches".into()
+        }
+        fn kinematics(&self) -> Kinematics {
+            Kinematics::Small
+        }
+        fn isochoric(
+            &self,
+            f: &Matrix2<f64>,
+            _dt: f64,
+            _old: &[f64],
+            _new: &mut [f64],
+        ) -> Result<IsochoricResponse, ConstitutiveError> {
+            let g = 2.0;
+            let e = 0.5 * (f + f.transpose()) - Matrix2::identity();
+            let tr = (e[(0, 0)] + e[(1, 1)]) / 3.0;
+            let s = 2.0 * g * (e - tr * Matrix2::identity());
+            let mut a = Matrix4::zeros();
+            for (i, j) in [(0, 0), (3, 3)] {
+                a[(i, j)] = 2.0 * g * (1.0 - 1.0 / 3.0);
+            }
+            a[(0, 3)] = -2.0 * g / 3.0;
+            a[(3, 0)] = -2.0 * g / 3.0;
+            for (i, j) in [(1, 1), (1, 2), (2, 1), (2, 2)] {
+                a[(i, j)] = g;
+            }
+            Ok(IsochoricResponse::elastic(s, a, 0.0))
+        }
+        fn volumetric(&self, j: f64) -> VolumetricResponse {
+            VolumetricResponse {
+                energy: 50.0 * (j - 1.0).powi(2),
+                pressure: 100.0 * (j - 1.0),
+                stiffness: 100.0,
+            }
+        }
+        fn instantaneous_shear_modulus(&self) -> f64 {
+            2.0
+        }
+        fn bulk_modulus(&self) -> f64 {
+            100.0
+        }
+        fn maxwell_branches(&self) -> Option<MaxwellBranches> {
+            Some(MaxwellBranches {
+                fractions: vec![0.5, 0.3],
+                times_s: vec![1e-3, 1e-1],
+            })
+        }
+    }
+
+    struct Penalty;
+    impl ContactLaw for Penalty {
+        fn name(&self) -> String {
+            "penalty".into()
+        }
+        fn normal(&self, gap: f64, _multiplier: f64) -> NormalResponse {
+            if gap < 0.0 {
+                NormalResponse {
+                    pressure: -50.0 * gap,
+                    stiffness: 50.0,
+                }
+            } else {
+                NormalResponse {
+                    pressure: 0.0,
+                    stiffness: 0.0,
+                }
+            }
+        }
+    }
+
+    struct Cosine;
+    impl RoughSurface for Cosine {
+        fn describe(&self) -> String {
+            "cosine".into()
+        }
+        fn period(&self) -> f64 {
+            10.0
+        }
+        fn shortest_wavelength(&self) -> f64 {
+            10.0
+        }
+        fn height(&self, x: f64) -> f64 {
+            0.2 * (std::f64::consts::TAU * x / 10.0).cos()
+        }
+        fn slope(&self, x: f64) -> f64 {
+            -0.2 * std::f64::consts::TAU / 10.0 * (std::f64::consts::TAU * x / 10.0).sin()
+        }
+        fn second_derivative(&self, x: f64) -> f64 {
+            -0.2 * (std::f64::consts::TAU / 10.0).powi(2) * (std::f64::consts::TAU * x / 10.0).cos()
+        }
+        fn max_height(&self) -> f64 {
+            0.2
+        }
+    }
+
+    /// The single-pass residual of GMRES equals the two-pass evaluation less the contact face
+    /// (to round-off), at a displacement field whose memory stress is far from zero.
+    #[test]
+    fn single_pass_residual_is_the_two_pass_one_less_the_face() {
+        let mesh = CellMesh::build(&MeshSettings::new(10.0, 8.0, 0.5)).unwrap();
+        let mut model = CellModel::new(CellParts {
+            mesh,
+            law: Box::new(TwoBranches),
+            contact: Some(Box::new(Penalty)),
+            surface: Box::new(Cosine),
+            volumetric: Volumetric::MeanDilatation,
+            top: TopCondition::SharedVertical,
+        })
+        .unwrap();
+        let mut cell = SteadyCell::new(&mut model, 1e3).unwrap();
+        let n = cell.model.size();
+        // A smooth field with an x-dependence (the rows' memory then varies along them).
+        let mut u = vec![0.0; n];
+        for (node, p) in cell.model.mesh.nodes.iter().enumerate() {
+            let k = std::f64::consts::TAU / 10.0;
+            let decay = (-k * p[1]).exp();
+            for c in 0..2 {
+                if let Some(d) = cell.model.dofs.own(node, c) {
+                    u[d] = 0.01
+                        * decay
+                        * if c == 0 {
+                            (k * p[0]).sin()
+                        } else {
+                            (k * p[0]).cos() - 1.0
+                        };
+                }
+            }
+        }
+        let step = StepLoad {
+            load: 10.0,
+            ..StepLoad::default()
+        };
+        let mut state = cell.model.initial_state();
+        let (mut two, mut face, mut one) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        evaluate(cell.model, &cell.memory, &mut state, &step, &u, &mut two, None).unwrap();
+        contact_part(cell.model, &state, &step, &u, &mut face, None);
+        let memory_scale: f64 = state
+            .history_committed
+            .chunks(state.history_slot)
+            .map(|h| h[law::slot::MEMORY].abs())
+            .fold(0.0, f64::max);
+        assert!(memory_scale > 1e-3, "the memory stress matters: {memory_scale}");
+        smooth_residual(cell.model, &cell.memory, &mut state, &step, &u, &mut one).unwrap();
+        let scale = norm(&two);
+        let worst = one
+            .iter()
+            .zip(two.iter().zip(&face))
+            .map(|(a, (b, c))| (a - (b - c)).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12 * scale, "worst {worst:e} against ‖R‖ {scale:e}");
+    }
+}
