@@ -842,7 +842,7 @@ mod tests {
             top: TopCondition::SharedVertical,
         })
         .unwrap();
-        let mut cell = SteadyCell::new(&mut model, 1e3).unwrap();
+        let cell = SteadyCell::new(&mut model, 1e3).unwrap();
         let n = cell.model.size();
         // A smooth field with an x-dependence (the rows' memory then varies along them).
         let mut u = vec![0.0; n];
