@@ -57,6 +57,17 @@ impl Vtu {
     }
 }
 
+/// `hysfric -q run --out r --set S…` of the default scene in `dir`, which must succeed.
+fn quiet_run(dir: &Path, sets: &[&str]) -> Output {
+    let mut args = vec!["-q", "run", "--out", "r"];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
+    let o = hysfric(&args, dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    o
+}
+
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
@@ -85,22 +96,14 @@ fn reference_area(vtu: &Vtu, c: usize) -> f64 {
 #[test]
 fn a_transient_run_writes_fields_plots_and_a_report_that_agree_with_its_summary() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hysfric(
+    let o = quiet_run(
+        dir.path(),
         &[
-            "-q",
-            "run",
-            "--out",
-            "r",
-            "--set",
             "mesh.contact_size_um=1.0",
-            "--set",
             "loading.max_periods=2",
-            "--set",
             "output.vtk_every=40",
         ],
-        dir.path(),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).is_empty(), "-q prints nothing on stderr: {}", stderr(&o));
     let run = dir.path().join("r");
     let s = summary(&run);
@@ -340,20 +343,7 @@ fn the_steady_state_writes_its_fields_once_and_logs_as_json() {
 #[ignore = "creates a Python venv and installs meshio from PyPI"]
 fn meshio_reads_the_cell_files() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hysfric(
-        &[
-            "-q",
-            "run",
-            "--out",
-            "r",
-            "--set",
-            "mesh.contact_size_um=1.0",
-            "--set",
-            "procedure=SteadyState",
-        ],
-        dir.path(),
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
+    quiet_run(dir.path(), &["mesh.contact_size_um=1.0", "procedure=SteadyState"]);
     let venv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("meshio-venv");
     let python = venv.join("bin/python");
     if !python.exists() {
@@ -408,20 +398,7 @@ print(len(m.points), len(q), float((d * a).sum()), float(m.point_data["contact_f
 #[ignore = "needs headless Chromium (the script installs Debian's package)"]
 fn the_report_renders_in_headless_chromium() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hysfric(
-        &[
-            "-q",
-            "run",
-            "--out",
-            "r",
-            "--set",
-            "mesh.contact_size_um=1.0",
-            "--set",
-            "loading.max_periods=2",
-        ],
-        dir.path(),
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
+    quiet_run(dir.path(), &["mesh.contact_size_um=1.0", "loading.max_periods=2"]);
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scripts/render-report.sh");
     let r = Command::new("bash")
         .arg(script)
