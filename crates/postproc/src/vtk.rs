@@ -173,8 +173,9 @@ impl UnstructuredGrid {
     }
 }
 
-/// Escapes `&`, `<`, `>` and `"` for an XML attribute.
-fn attribute(text: &str) -> String {
+/// Escapes `&`, `<`, `>` and `"` for XML (and HTML) text or an attribute value: the one
+/// escape the VTK files, the plots' fallbacks and the reports share.
+pub fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -185,7 +186,7 @@ fn data_array(s: &mut String, name: &str, components: usize, values: impl Iterat
     let _ = writeln!(
         s,
         "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{components}\" format=\"ascii\">",
-        attribute(name)
+        escape(name)
     );
     let mut line = 0;
     s.push_str("          ");
@@ -237,7 +238,7 @@ pub fn pvd(entries: &[PvdEntry]) -> String {
             "    <DataSet timestep=\"{:.9e}\" part=\"{}\" file=\"{}\"/>",
             e.time_s,
             e.part,
-            attribute(&e.file)
+            escape(&e.file)
         );
     }
     s.push_str("  </Collection>\n</VTKFile>\n");

@@ -9,6 +9,7 @@ use std::path::Path;
 use super::{write_atomic, RunResult, RunSummary, MIN_STEPS_PER_CONTACT};
 use crate::error::AppError;
 use crate::scene::Scene;
+use postproc::vtk::escape;
 
 /// One row of a report table: a label and its value (with what it is checked against, where
 /// there is a check, in the value's text).
@@ -237,10 +238,6 @@ pub fn warnings(s: &RunSummary) -> Vec<String> {
         ));
     }
     w
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// A report's content, whatever ran.

@@ -178,15 +178,11 @@ pub fn render(figure: &Figure) -> String {
             format!(
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH}\" height=\"60\"><text x=\"10\" y=\"30\">{}: \
                  not drawn ({})</text></svg>\n",
-                xml_text(&figure.title),
-                xml_text(&e)
+                postproc::vtk::escape(&figure.title),
+                postproc::vtk::escape(&e)
             )
         }
     }
-}
-
-fn xml_text(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// The plotted coordinate of `v` on a linear or log axis (`None`: not drawable).

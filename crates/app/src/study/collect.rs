@@ -4,13 +4,14 @@
 //! energy balance error and the steps in which the rubber crosses a contact.
 
 use std::fmt::Write as _;
-
-use crate::plots::render;
-use crate::plots::sweep::{mu_temperature, SweepPoint};
 use std::path::Path;
+
+use postproc::vtk::escape;
 
 use crate::error::AppError;
 use crate::output::{write_atomic, Provenance};
+use crate::plots::render;
+use crate::plots::sweep::{mu_temperature, SweepPoint};
 
 use super::manifest::{Manifest, Task};
 
@@ -148,13 +149,6 @@ const COLUMNS: [&str; 10] = [
     "balance error",
     "steps a contact",
 ];
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// The sweep's `report.html`: the µ(T) plot (when there is one) and the table, each task's
 /// name linking to its own `report.html` when it has one.
