@@ -162,11 +162,7 @@ fn run_resolved(
 ) -> Result<(Outcome, Option<fe_core::CellState>), AppError> {
     let done = Provenance::complete(&keep.scene_hash);
     if let EstimatorSpec::Spectral { points } = scene.estimator {
-        let summary = spectral_cmd::run(scene, points, dir)?;
-        let plots: Vec<(String, String)> = spectral_cmd::SPECTRAL_PLOTS
-            .iter()
-            .filter_map(|n| Some((n.to_string(), std::fs::read_to_string(dir.join(n)).ok()?)))
-            .collect();
+        let (summary, plots) = spectral_cmd::run_with_plots(scene, points, dir)?;
         let mut written: Vec<String> = ["summary.json", "contact_pressure.csv", "deformed_profile.csv"]
             .into_iter()
             .map(String::from)

@@ -131,6 +131,16 @@ pub fn solve(
 /// `hysfric run` of a spectral scene: solves it and writes contact_pressure.csv and
 /// deformed_profile.csv (`summary.json` is the caller's, [`crate::output::write_summary`]).
 pub fn run(scene: &Scene, points: usize, dir: &Path) -> Result<SpectralSummary, AppError> {
+    run_with_plots(scene, points, dir).map(|(summary, _)| summary)
+}
+
+/// [`run`], also writing the plots ([`SPECTRAL_PLOTS`]) and returning each file's name and
+/// SVG text (for the run report).
+pub fn run_with_plots(
+    scene: &Scene,
+    points: usize,
+    dir: &Path,
+) -> Result<(SpectralSummary, Vec<(String, String)>), AppError> {
     let lv = material(scene)?;
     let (sol, summary) = solve(scene, &lv, points, scene.loading.speed_mm_s, scene.temperature_c, None)?;
     std::fs::create_dir_all(dir).map_err(|source| AppError::Io {
@@ -149,10 +159,13 @@ pub fn run(scene: &Scene, points: usize, dir: &Path) -> Result<SpectralSummary, 
     }
     write_atomic(&dir.join("contact_pressure.csv"), &p)?;
     write_atomic(&dir.join("deformed_profile.csv"), &d)?;
+    let mut plots = Vec::with_capacity(SPECTRAL_PLOTS.len());
     for (name, figure) in spectral_plots(&sol, &summary) {
-        write_atomic(&dir.join(name), &crate::plots::render(&figure))?;
+        let svg = crate::plots::render(&figure);
+        write_atomic(&dir.join(name), &svg)?;
+        plots.push((name.to_string(), svg));
     }
-    Ok(summary)
+    Ok((summary, plots))
 }
 
 /// The plots a spectral run writes: `contact_pressure.svg` and `deformed_profile.svg`.

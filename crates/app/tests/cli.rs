@@ -1,19 +1,10 @@
 //! The `hysfric` command line: runs, checks, and clear errors (never a panic) on bad input.
 
-use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn hysfric(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hysfric"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("runs")
-}
+mod common;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
+use common::{hysfric, stderr};
 
 #[test]
 fn run_default_scene_writes_summary_and_pressure() {

@@ -6,17 +6,9 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-fn hysfric(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hysfric"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("runs")
-}
+mod common;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
+use common::{hysfric, stderr};
 
 /// A parsed `.vtu`: counts, and every DataArray by name.
 struct Vtu {
