@@ -27,7 +27,18 @@ if [ "$pattern" = "*" ]; then
     run westergaard scenes/verification/westergaard.ron
 fi
 for scene in scenes/paper/$pattern.ron; do
-    run "preview_$(basename "$scene" .ron)" "$scene" --set mesh.contact_size_um=1.0
+    name=$(basename "$scene" .ron)
+    # The preview's slide increment: a transient scene's from before it became automatic
+    # (tests/reference/paper_scenes_preview.json, preview_extra).
+    extra=()
+    if ! grep -q SteadyState "$scene"; then
+        case $name in
+            AB_*) extra=(--set loading.slide_increment_um=0.2222) ;;
+            A_*) extra=(--set loading.slide_increment_um=2.0) ;;
+            B_*) extra=(--set loading.slide_increment_um=0.12) ;;
+        esac
+    fi
+    run "preview_$name" "$scene" --set mesh.contact_size_um=1.0 "${extra[@]}"
 done
 if [ "$pattern" = "*" ]; then
     run full_A_25C_joint40 scenes/paper/A_25C_joint40.ron

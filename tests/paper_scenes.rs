@@ -1,5 +1,6 @@
 //! The shipped paper scenes (scenes/paper/*.ron) as regression tests at preview resolution
-//! (mesh 1 µm at the contact, every other key as shipped): µ_force, µ_energy, the contact
+//! (mesh 1 µm at the contact and, for the transient scenes, the slide increment they had
+//! before it became automatic; every other key as shipped): µ_force, µ_energy, the contact
 //! fraction and the penetration against the values committed in
 //! tests/reference/paper_scenes_preview.json (the transient's, or for the cold scenes that run
 //! `procedure: SteadyState` the steady state's). Surfaces A and B run in CI; the A+B scenes
@@ -28,8 +29,13 @@ fn check(name: &str) {
     let expected = &reference["scenes"][name];
     assert!(expected.is_object(), "no reference for {name}");
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/paper/{name}.ron"));
-    let set = reference["preview_set"].as_str().expect("preview_set").to_string();
-    let scene = Scene::load(&path, &[set]).expect("scene loads");
+    let mut set = vec![reference["preview_set"].as_str().expect("preview_set").to_string()];
+    // The transient scenes' slide increments from before it became automatic (the record's
+    // `preview_extra_reason`).
+    if let Some(extra) = expected["preview_extra"].as_array() {
+        set.extend(extra.iter().map(|v| v.as_str().expect("an override").to_string()));
+    }
+    let scene = Scene::load(&path, &set).expect("scene loads");
     let r = Simulation::new(scene)
         .expect("model builds")
         .run()

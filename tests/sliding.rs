@@ -153,14 +153,15 @@ fn elastic_sliding_on_a_steep_sine_is_predicted_exactly() {
     reference.check("steep_elastic/whole_spacing/mu_force", s.estimates.mu_force);
 }
 
-/// The same steep sine with the default increment, λ/50 = 0.22 µm, which is below one face
-/// spacing (0.483 µm) and so becomes half a spacing: every other step interpolates the face
-/// across the contact edges, and the run must still converge and find no friction.
+/// The same steep sine with the former default increment, λ/50 = 0.22 µm (given: the
+/// automatic one would resolve the contact finer), which is below one face spacing
+/// (0.483 µm) and so becomes half a spacing: every other step interpolates the face across
+/// the contact edges, and the run must still converge and find no friction.
 #[test]
 fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
     let reference = reference("sliding");
     let spacing = STEEP_SPACING;
-    let r = run_steep_elastic(&[]);
+    let r = run_steep_elastic(&[format!("loading.slide_increment_um={}", 11.11 / 50.0)]);
     let s = sliding(&r);
     println!(
         "steep elastic, default increment: {} steps of {:.4} µm, {} Newton iterations, µ_force {:.2e}, µ_energy {:.2e}, balance {:.2e}",
@@ -177,7 +178,8 @@ fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
 /// surface moves at v.
 /// Finite strain with dissipation: the study's surface B (λ = 11.11 µm, kA = 0.57, contact
 /// edges strained tens of %) under the 40-term joint-fit EPDM at 25 °C and 1 MPa, the shipped
-/// scene as it is (mesh 0.25 µm, 0.12 µm steps). The whole-run energy balance closes within
+/// scene at mesh 0.25 µm and 0.12 µm steps (given: the scene's automatic resolution chooses
+/// 0.19 µm and 0.097 µm, 1.8× the work). The whole-run energy balance closes within
 /// 0.5 % and µ_energy meets µ_force within 3 % (1.4 % of the 1.5 % is the cell's creep rise:
 /// the top load's negative work, docs/paper-study.md). With the small-strain rate |dev Q|²/(2Gτ) booked as
 /// the dissipation (DESIGN §2) this run's balance was −1.29 %.
@@ -185,7 +187,8 @@ fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
 fn finite_strain_viscoelastic_sliding_balances_energy() {
     let reference = reference("sliding");
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper/B_25C_joint40.ron");
-    let r = Simulation::new(Scene::load(&path, &[]).unwrap())
+    let set = ["mesh.contact_size_um=0.25".to_string(), "loading.slide_increment_um=0.12".into()];
+    let r = Simulation::new(Scene::load(&path, &set).unwrap())
         .unwrap()
         .run()
         .unwrap();
@@ -241,6 +244,34 @@ fn a_coarse_increment_over_a_narrow_contact_is_flagged() {
     assert!((s.steps_per_contact - width / 4.0).abs() < 1e-9 * width);
     let resolving = s.resolving_increment().expect("fewer than 12 steps a crossing");
     assert!((resolving - width / MIN_STEPS_PER_CONTACT).abs() < 1e-9 * width);
+}
+
+/// The same narrow contact with the slide increment left automatic: the spectral estimate's
+/// contact sets it (12 steps a crossing with the 1.1 width margin, at most half an element
+/// for a contact of few nodes, snapped down to the face), and the run meets the threshold it
+/// warns below, over its own finite-element contact. (That 12 steps resolve a crossing is the
+/// ladder's: `min_steps_per_contact_separates_the_slide_increment_ladder`.)
+#[test]
+fn a_narrow_contact_left_automatic_is_resolved() {
+    let r = run(&[
+        "surface=Sine(wavelength_um: 100.0, amplitude_um: 2.0)".into(),
+        "loading.pressure_mpa=0.05".into(),
+        "loading.max_periods=2".into(),
+    ]);
+    let resolution = r.summary.resolution.as_ref().expect("a resolution");
+    assert_eq!(resolution.slide_increment, Some(hysfric::resolution::Source::Automatic));
+    assert_eq!(resolution.contact_size, hysfric::resolution::Source::Scene);
+    let w = resolution.narrowest_patch_um.expect("the spectral contact");
+    let s = sliding(&r);
+    println!(
+        "narrow contact, automatic increment: spectral contact {w:.3} µm, {:.4} µm steps, {:.1} a crossing; {}",
+        s.slide_increment_um, s.steps_per_contact, resolution.reason
+    );
+    // 1 µm elements, 5 nodes across: half elements at most, w/13.2 snapped down to h/3.
+    let expected = 1.0 / (1.0 / (w / (1.1 * 12.0))).ceil();
+    assert!((s.requested_slide_increment_um - expected).abs() < 1e-9, "{}", s.requested_slide_increment_um);
+    assert!(s.resolving_increment().is_none(), "{} steps a crossing", s.steps_per_contact);
+    assert!(s.steps_per_contact >= MIN_STEPS_PER_CONTACT);
 }
 
 #[test]

@@ -20,6 +20,7 @@ pub mod output;
 pub mod overrides;
 pub mod plots;
 pub mod progress;
+pub mod resolution;
 pub mod resolved;
 pub mod scene;
 pub mod simulation;

@@ -116,8 +116,12 @@ impl Default for OutputSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Mesh {
-    /// Element size along the contact face, µm (default 0.25, the study's converged size).
-    pub contact_size_um: f64,
+    /// Element size along the contact face, µm. Absent: automatic (`crate::resolution`): the
+    /// study's converged 0.25 µm, refined to put [`crate::resolution::Targets`]' elements
+    /// across the narrowest contact patch of the small-strain spectral estimate. A value given
+    /// is used as is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_size_um: Option<f64>,
     /// Layers of equal elements before the element width doubles with depth (default 4).
     pub layers_per_level: usize,
     /// Fewest element columns deep in the block (default 16).
@@ -142,10 +146,20 @@ pub struct Mesh {
     pub face_patches_um: Option<Vec<(f64, f64)>>,
 }
 
+impl Mesh {
+    /// The face element size, µm: the scene's, or the automatic choice once
+    /// [`crate::resolution`] has filled it in, else the default
+    /// [`crate::resolution::DEFAULT_CONTACT_SIZE_UM`].
+    pub fn contact_size(&self) -> f64 {
+        self.contact_size_um
+            .unwrap_or(crate::resolution::DEFAULT_CONTACT_SIZE_UM)
+    }
+}
+
 impl Default for Mesh {
     fn default() -> Self {
         Self {
-            contact_size_um: 0.25,
+            contact_size_um: None,
             layers_per_level: 4,
             min_columns: 16,
             max_aspect: 4.0,
@@ -172,8 +186,10 @@ pub struct Loading {
     /// (the study's full 0.2 s lets the memory of the indentation fade before the constant
     /// speed, see docs/paper-study.md, "The protocol's memory").
     pub acceleration_time_s: Option<f64>,
-    /// Surface displacement per step, µm (default: the shortest wavelength / 50, from the
-    /// convergence study in docs/paper-study.md).
+    /// Surface displacement per step, µm. Absent: automatic (`crate::resolution`): the
+    /// shortest wavelength / 50 (the convergence study in docs/paper-study.md), refined so that
+    /// the rubber crosses the narrowest contact patch of the spectral estimate in
+    /// [`crate::output::MIN_STEPS_PER_CONTACT`] steps.
     pub slide_increment_um: Option<f64>,
     /// Most periods of constant-speed sliding (default 6).
     pub max_periods: usize,
@@ -360,7 +376,8 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.block.height_um, 500.0);
-        assert_eq!(s.mesh.contact_size_um, 0.25);
+        assert_eq!(s.mesh.contact_size_um, None, "automatic");
+        assert_eq!(s.mesh.contact_size(), 0.25);
         assert_eq!(s.loading.pressure_mpa, 1.0);
         assert_eq!(s.temperature_c, 25.0);
         assert!(matches!(s.contact, ContactSpec::Penalty { .. }));

@@ -50,6 +50,8 @@ pub struct Simulation {
     /// The face columns were given (a continuation's shared face, `mesh.face_patches_um`):
     /// the steady state does not re-place them.
     given_face: bool,
+    /// The face element size and slide increment used, and why (`crate::resolution`).
+    resolution: crate::resolution::Resolution,
 }
 
 impl Simulation {
@@ -70,6 +72,9 @@ impl Simulation {
         let law = wiring::material(&scene)?;
         wiring::validate_pressure(&scene, law.plane_strain_modulus())?;
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
+        let resolution = crate::resolution::choose(&scene, &linear, surface.as_ref());
+        tracing::info!("resolution: {}", resolution.reason);
+        let scene = resolution.applied_to(scene);
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
         let steady = scene.procedure() == crate::scene::Procedure::SteadyState;
         let given_face = given.is_some() || (steady && scene.mesh.face_patches_um.is_some());
@@ -79,7 +84,7 @@ impl Simulation {
                 let patches: Vec<[f64; 2]> = patches.iter().map(|&(l, r)| [l, r]).collect();
                 face::graded(&scene, surface.as_ref(), &patches)
             }
-            (None, _) if steady => face::initial(&scene, &linear, surface.as_ref()),
+            (None, _) if steady => face::initial(&scene, &linear, surface.as_ref(), resolution.patches.as_ref()),
             (None, _) => FaceSpacing::Uniform,
         };
         let mesh = CellMesh::build(&wiring::mesh_settings(&scene, surface.period(), face))?;
@@ -97,6 +102,7 @@ impl Simulation {
             prior_s: 0.0,
             fields_dir: None,
             given_face,
+            resolution,
         })
     }
 
@@ -310,6 +316,7 @@ impl Simulation {
             westergaard: self.westergaard(contact.contact_fraction),
             sliding,
             steady_state: None,
+            resolution: Some(self.resolution.clone()),
         }
     }
 

@@ -85,6 +85,13 @@ pub fn steady_curve(
             Err(e) => tracing::warn!("steady curve: no spectral patches at {v} ({e})"),
         }
     }
+    // One element size for the curve: the finest any point's own patches ask for.
+    let mut scene = scene.clone();
+    if scene.mesh.contact_size_um.is_none() {
+        let (h, _) = crate::resolution::contact_size_for(&at(&scene, axis, values[0]), surface.as_ref(), &patches);
+        scene.mesh.contact_size_um = Some(h);
+    }
+    let scene = &scene;
     let shared = face::graded(scene, surface.as_ref(), &patches);
     let mut points = Vec::with_capacity(values.len());
     let mut previous: Option<CellState> = None;

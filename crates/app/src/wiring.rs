@@ -35,14 +35,16 @@ pub fn validate(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppErro
 /// height (a warning below half the period: the rigid top then holds the contact field, which
 /// decays like exp(−2πy/λ)).
 pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), AppError> {
-    let h = scene.mesh.contact_size_um;
+    // Absent, the size is automatic (`crate::resolution`), which keeps within these bounds.
+    let given = scene.mesh.contact_size_um;
+    let h = scene.mesh.contact_size();
     if !(h.is_finite() && h > 0.0) {
         return Err(AppError::Invalid(format!(
             "mesh.contact_size_um must be positive, got {h}"
         )));
     }
     let shortest = surface.shortest_wavelength();
-    if shortest / h < MIN_ELEMENTS_PER_WAVELENGTH {
+    if given.is_some() && shortest / h < MIN_ELEMENTS_PER_WAVELENGTH {
         return Err(AppError::Invalid(format!(
             "mesh.contact_size_um = {h} µm gives {:.1} elements over the shortest wavelength {shortest:.4} µm; \
              at least {MIN_ELEMENTS_PER_WAVELENGTH} are needed: use mesh.contact_size_um ≤ {:.4}",
@@ -83,7 +85,7 @@ pub fn validate_cell(scene: &Scene, surface: &dyn RoughSurface) -> Result<(), Ap
                     .into(),
             ));
         }
-        if !(c.is_finite() && c >= h) {
+        if !(c.is_finite() && (c >= h || given.is_none())) {
             return Err(AppError::Invalid(format!(
                 "mesh.coarse_size_um = {c} µm must be at least mesh.contact_size_um = {h} µm"
             )));
@@ -275,7 +277,7 @@ pub fn mesh_settings(scene: &Scene, period: f64, face: FaceSpacing) -> MeshSetti
     MeshSettings {
         width: period,
         height: scene.block.height_um,
-        contact_size: m.contact_size_um,
+        contact_size: m.contact_size(),
         layers_per_level: m.layers_per_level,
         min_columns: m.min_columns,
         max_aspect: m.max_aspect,
@@ -292,7 +294,7 @@ pub const FACE_GROWTH: f64 = 1.25;
 /// A+B at −50 °C (one 0.8 µm patch per 100 µm): coarse 0.1, 0.4 and 0.69 µm at contact size
 /// 0.00625 µm give µ_force within 0.6 % of each other.
 pub fn coarse_face_size(scene: &Scene, surface: &dyn RoughSurface) -> f64 {
-    let h = scene.mesh.contact_size_um;
+    let h = scene.mesh.contact_size();
     scene.mesh.coarse_size_um.unwrap_or_else(|| {
         (surface.shortest_wavelength() / 16.0)
             .min(surface.period() / 32.0)

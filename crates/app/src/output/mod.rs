@@ -114,6 +114,9 @@ pub fn human_summary(result: &RunResult) -> String {
         "accuracy  largest node penetration {:.2e} µm",
         s.max_penetration_um
     );
+    if let Some(res) = &s.resolution {
+        let _ = writeln!(out, "accuracy  resolution: {}", res.reason);
+    }
     if let Some(sl) = &s.sliding {
         sliding_lines(&mut out, sl);
     }

@@ -161,6 +161,9 @@ fn sections(s: &RunSummary) -> Vec<(&'static str, Vec<Row>)> {
         ),
         r("contact element", format!("{:.4} µm", s.contact_size_um)),
     ];
+    if let Some(res) = &s.resolution {
+        accuracy.push(r("resolution", res.reason.clone()));
+    }
     let t = &s.timings;
     let time = vec![
         r("wall time", format!("{:.3} s", s.wall_s)),

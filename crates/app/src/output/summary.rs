@@ -206,6 +206,9 @@ pub struct RunSummary {
     /// Steady-state results (`procedure: SteadyState`).
     #[serde(flatten)]
     pub steady_state: Option<SteadySummary>,
+    /// The face element size and slide increment used, where each came from and why
+    /// (`crate::resolution`; `null` for runs built outside a scene's simulation).
+    pub resolution: Option<crate::resolution::Resolution>,
 }
 
 impl RunSummary {

@@ -48,7 +48,7 @@ impl FacePlacement {
 /// The face graded over `patches` (µm, `[left, right]`), or uniform when the scene's coarse size
 /// is its contact size.
 pub fn graded(scene: &Scene, surface: &dyn RoughSurface, patches: &[[f64; 2]]) -> FaceSpacing {
-    let h = scene.mesh.contact_size_um;
+    let h = scene.mesh.contact_size();
     let coarse_size = wiring::coarse_face_size(scene, surface);
     if coarse_size <= h * (1.0 + 1e-9) || patches.is_empty() {
         return FaceSpacing::Uniform;
@@ -70,9 +70,23 @@ pub fn graded(scene: &Scene, surface: &dyn RoughSurface, patches: &[[f64; 2]]) -
 /// The steady state's first face: graded over the spectral estimate's patches, or uniform when
 /// the scene asks for it (coarse size = contact size) or the estimate fails (warned: the FE
 /// contact then still re-places nothing, and the run is as accurate as a uniform face).
-pub fn initial(scene: &Scene, linear: &LinearViscoelastic, surface: &dyn RoughSurface) -> FaceSpacing {
-    if wiring::coarse_face_size(scene, surface) <= scene.mesh.contact_size_um * (1.0 + 1e-9) {
+/// `known` are patches already found on a grid of the given points (the automatic
+/// resolution's), used when that is the grid this face wants.
+pub fn initial(
+    scene: &Scene,
+    linear: &LinearViscoelastic,
+    surface: &dyn RoughSurface,
+    known: Option<&(usize, Vec<[f64; 2]>)>,
+) -> FaceSpacing {
+    if wiring::coarse_face_size(scene, surface) <= scene.mesh.contact_size() * (1.0 + 1e-9) {
         return FaceSpacing::Uniform;
+    }
+    if let Some((points, patches)) = known.filter(|(points, _)| *points == patch_grid(scene, surface)) {
+        tracing::debug!(
+            points,
+            "steady face: reusing the automatic resolution's spectral patches"
+        );
+        return graded(scene, surface, patches);
     }
     match spectral_patches(scene, linear, surface) {
         Ok(patches) => graded(scene, surface, &patches),
@@ -91,13 +105,10 @@ pub fn spectral_patches(
     surface: &dyn RoughSurface,
 ) -> Result<Vec<[f64; 2]>, AppError> {
     let period = surface.period();
-    let points = (2.0 * period / scene.mesh.contact_size_um)
-        .ceil()
-        .clamp(4096.0, 32768.0) as usize;
     let (sol, _) = crate::spectral_cmd::solve(
         scene,
         linear,
-        points.next_power_of_two(),
+        patch_grid(scene, surface),
         scene.loading.speed_mm_s,
         scene.temperature_c,
         None,
@@ -108,6 +119,15 @@ pub fn spectral_patches(
     };
     let contact = summarize(&sol.contact_nodes(surface), period, surface, placement);
     Ok(contact.patches.iter().map(|p| [p.left, p.right]).collect())
+}
+
+/// The grid [`spectral_patches`] solves on: two points per fine face column, at least 4 096
+/// and at most 32 768, a power of two.
+pub fn patch_grid(scene: &Scene, surface: &dyn RoughSurface) -> usize {
+    let points = (2.0 * surface.period() / scene.mesh.contact_size())
+        .ceil()
+        .clamp(4096.0, 32768.0) as usize;
+    points.next_power_of_two()
 }
 
 /// The finite-element patches in reference `ξ`, µm: each run of face nodes in contact, from

@@ -266,7 +266,7 @@ mod tests {
         for t in &m.tasks[..3] {
             let scene = Scene::load(&study.join(t.scene.as_ref().unwrap()), &[]).unwrap();
             assert_eq!(Some(scene.hash().unwrap()), t.hash);
-            assert_eq!(scene.mesh.contact_size_um, 1.0);
+            assert_eq!(scene.mesh.contact_size_um, Some(1.0));
         }
         assert_eq!(m.tasks[0].hash, m.tasks[2].hash);
         assert!(m.tasks[3].error.as_deref().is_some_and(|e| e.contains("bad.ron")));

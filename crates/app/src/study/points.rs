@@ -10,6 +10,7 @@ use std::path::PathBuf;
 
 use super::manifest::TaskSpec;
 use crate::error::AppError;
+use crate::resolution;
 use crate::scene::{Procedure, Scene};
 use crate::simulation::face;
 use crate::steady_curve::Axis;
@@ -74,8 +75,8 @@ pub fn tasks(
         let shared = shared_face(file, overrides, axis, values);
         for &v in values {
             let mut extra = vec![setting(axis, v)];
-            if let Some(patches) = &shared {
-                extra.push(patches.clone());
+            if let Some(face) = &shared {
+                extra.extend(face.iter().cloned());
             }
             specs.push(TaskSpec {
                 source: file.clone(),
@@ -88,10 +89,11 @@ pub fn tasks(
     Ok(specs)
 }
 
-/// For a steady-state scene without given face patches: the override that gives every point
-/// the union of their spectral patches (`None` for a transient scene, a scene that does not
+/// For a steady-state scene without given face patches: the overrides that give every point
+/// the union of their spectral patches (and, when the scene leaves the element size
+/// automatic, the finest any point asks for) (`None` for a transient scene, a scene that does not
 /// load, whose points then fail on their own, or when no point's estimate gives a patch).
-fn shared_face(file: &std::path::Path, overrides: &[String], axis: Axis, values: &[f64]) -> Option<String> {
+fn shared_face(file: &std::path::Path, overrides: &[String], axis: Axis, values: &[f64]) -> Option<Vec<String>> {
     let scene = Scene::load(file, overrides).ok()?;
     if scene.procedure() != Procedure::SteadyState || scene.mesh.face_patches_um.is_some() {
         return None;
@@ -113,9 +115,19 @@ fn shared_face(file: &std::path::Path, overrides: &[String], axis: Axis, values:
     if patches.is_empty() {
         return None;
     }
+    // One element size for the chain: the finest any point's own patches ask for.
+    let size = scene
+        .mesh
+        .contact_size_um
+        .is_none()
+        .then(|| resolution::contact_size_for(&scene, surface.as_ref(), &patches).0);
     let patches = union(patches);
     let list: Vec<String> = patches.iter().map(|[l, r]| format!("({l:?}, {r:?})")).collect();
-    Some(format!("mesh.face_patches_um=Some([{}])", list.join(", ")))
+    let face = format!("mesh.face_patches_um=Some([{}])", list.join(", "));
+    Some(match size {
+        Some(h) => vec![face, format!("mesh.contact_size_um={h:?}")],
+        None => vec![face],
+    })
 }
 
 /// The union of `patches` as sorted, disjoint intervals.
@@ -167,6 +179,11 @@ mod tests {
         assert_eq!(steady[1].suffix.as_deref(), Some("m35C"));
         assert!(steady.iter().all(|t| t.chain == Some(0)));
         assert_eq!(steady[0].extra[1], steady[1].extra[1], "one face for both");
+        assert_eq!(
+            steady[0].extra[2], "mesh.contact_size_um=0.25",
+            "one element size for both: the finest either asks for"
+        );
+        assert_eq!(steady[0].extra[2], steady[1].extra[2]);
         let scene = Scene::load(
             &files[0],
             &["procedure=SteadyState".to_string(), steady[1].extra[1].clone()],
