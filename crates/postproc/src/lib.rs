@@ -8,6 +8,7 @@
 pub mod closed_form;
 pub mod contact_patch;
 pub mod friction;
+pub mod polonsky_keer;
 pub mod spectral;
 pub mod vtk;
 

@@ -8,11 +8,12 @@
 //! `w_k = 2 p_k / (|k| E*(kv)),   E*(ω) = plane-strain complex modulus, E*(−ω) = conj E*(ω)`,
 //!
 //! and the mean mode is the rigid approach `c`. Unilateral contact: gap
-//! `g = w + c − s ≥ 0`, `p ≥ 0`, `g p = 0`, `mean p = p̄`. Solved by an active-set iteration:
-//! on the current contact set the linear system `(K p)_A + c = s_A`, `mean p = p̄` (non-symmetric
-//! for a viscoelastic E*) is solved by BiCGSTAB with FFT matrix–vector products (N log N each);
-//! points with negative pressure leave the set, points that penetrate join it, until the set
-//! no longer changes.
+//! `g = w + c − s ≥ 0`, `p ≥ 0`, `g p = 0`, `mean p = p̄`. Solved by the constrained conjugate
+//! gradient of Polonsky & Keer ([`crate::polonsky_keer`], one loop, two FFT pairs an
+//! iteration); should it not converge, by the earlier active-set iteration: on the current
+//! contact set the linear system `(K p)_A + c = s_A`, `mean p = p̄` (non-symmetric for a
+//! viscoelastic E*) solved by BiCGSTAB with FFT matrix–vector products, points with negative
+//! pressure leaving the set and points that penetrate joining it until it no longer changes.
 //!
 //! Friction on the rubber: `F_x = −∫ p s' dx` (normal tractions on inclined flanks), so
 //! `µ = −F_x / F_y` (positive when it opposes the sliding).
@@ -36,9 +37,9 @@ pub struct SpectralSolution {
     pub profile: Vec<f64>,
     /// µ = −F_x/F_y.
     pub mu: f64,
-    /// Active-set iterations.
+    /// Active-set iterations (0: solved by the Polonsky–Keer iteration alone).
     pub active_set_iterations: usize,
-    /// BiCGSTAB iterations in all.
+    /// Polonsky–Keer iterations, plus the BiCGSTAB iterations when the active set ran.
     pub linear_iterations: usize,
 }
 
@@ -60,6 +61,12 @@ struct Operator {
     /// `2/(|k| E*(kv))` per FFT bin (bin 0: 0).
     compliance: Vec<Complex<f64>>,
     buf: Vec<Complex<f64>>,
+}
+
+impl crate::polonsky_keer::Compliance for Operator {
+    fn apply(&mut self, v: &[f64], out: &mut [f64]) {
+        Operator::apply(self, v, out);
+    }
 }
 
 impl Operator {
@@ -99,6 +106,12 @@ impl Default for SpectralSettings {
         }
     }
 }
+
+/// The complementarity error at which Polonsky–Keer hands a viscoelastic solve over to the
+/// active set.
+const PK_HANDOFF: f64 = 1e-5;
+/// Most Polonsky–Keer iterations before that handover.
+const PK_HANDOFF_ITERATIONS: usize = 400;
 
 /// Most grid points a spectral solve takes: 2²² (65 536 resolve the study's narrowest
 /// contacts; each point costs about 1 kB of FFT buffers and iterates).
@@ -168,6 +181,54 @@ pub fn solve_spectral(
         compliance,
         buf: vec![Complex::new(0.0, 0.0); n],
     };
+    let fx_over_fy = |p: &[f64]| {
+        let fx: f64 = -(0..n).map(|j| p[j] * surface.slope(x[j])).sum::<f64>() * dx;
+        let fy: f64 = p.iter().sum::<f64>() * dx;
+        -fx / fy
+    };
+    // The elastic (symmetric) operator: Polonsky–Keer to the tolerance. The viscoelastic one:
+    // Polonsky–Keer finds the contact set fast but converges slowly once the loss modulus's
+    // non-symmetry spoils its conjugate directions, so it hands over, at PK_HANDOFF, to the
+    // active-set iteration, which then starts on (nearly) the final set.
+    let symmetric = op.compliance.iter().all(|c| c.im == 0.0);
+    let contact = if symmetric {
+        crate::polonsky_keer::solve(
+            &mut op,
+            &s,
+            mean_pressure,
+            1e-2 * settings.tolerance,
+            (4 * n).max(2000),
+            warm_start,
+        )
+    } else {
+        crate::polonsky_keer::solve(
+            &mut op,
+            &s,
+            mean_pressure,
+            PK_HANDOFF,
+            PK_HANDOFF_ITERATIONS,
+            warm_start,
+        )
+    };
+    if symmetric && contact.converged {
+        let mu = fx_over_fy(&contact.pressure);
+        return Ok(SpectralSolution {
+            surface_height: contact.displacement.iter().map(|w| w + contact.approach).collect(),
+            profile: s,
+            x,
+            pressure: contact.pressure,
+            mu,
+            active_set_iterations: 0,
+            linear_iterations: contact.iterations,
+        });
+    }
+    tracing::debug!(
+        iterations = contact.iterations,
+        error = contact.error,
+        "spectral: Polonsky–Keer hands over to the active set"
+    );
+    let pk_iterations = contact.iterations;
+    let warm_start = Some(&contact.pressure[..]);
     // Initial active set: the top of the profile (or the warm start's contact).
     let mut active: Vec<bool> = match warm_start {
         Some(p) if p.len() == n && p.iter().any(|&v| v > 0.0) => p.iter().map(|&v| v > 0.0).collect(),
@@ -176,9 +237,9 @@ pub fn solve_spectral(
             .map(|&v| v > -0.05 * surface.peak_to_valley().max(1e-12))
             .collect(),
     };
-    let mut p = vec![0.0; n];
-    let mut c = 0.0;
-    let mut linear_iterations = 0;
+    let mut p = contact.pressure.clone();
+    let mut c = contact.approach;
+    let mut linear_iterations = pk_iterations;
     let mut w = vec![0.0; n];
     for it in 1..=settings.max_active_set {
         let its = solve_restricted(&mut op, &s, &active, mean_pressure, settings.tolerance, &mut p, &mut c)?;
