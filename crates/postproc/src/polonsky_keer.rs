@@ -73,6 +73,7 @@ pub fn solve(
     let mut r = vec![0.0; n];
     let mut g_norm_old = 0.0;
     let mut restart = true;
+    let mut was_in = vec![false; n];
     for it in 1.. {
         op.apply(&p, &mut u);
         for j in 0..n {
@@ -119,7 +120,7 @@ pub fn solve(
             .filter(|&j| p[j] > 0.0)
             .fold((0.0, 0.0), |(a, b), j| (a + g[j] * t[j], b + (r[j] - mean_r) * t[j]));
         let tau = if rt > 0.0 { gt / rt } else { 0.0 };
-        let was_in: Vec<bool> = p.iter().map(|&v| v > 0.0).collect();
+        was_in.iter_mut().zip(&p).for_each(|(w, &v)| *w = v > 0.0);
         for j in 0..n {
             if was_in[j] {
                 p[j] = (p[j] - tau * t[j]).max(0.0);

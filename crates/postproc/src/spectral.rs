@@ -191,25 +191,12 @@ pub fn solve_spectral(
     // non-symmetry spoils its conjugate directions, so it hands over, at PK_HANDOFF, to the
     // active-set iteration, which then starts on (nearly) the final set.
     let symmetric = op.compliance.iter().all(|c| c.im == 0.0);
-    let contact = if symmetric {
-        crate::polonsky_keer::solve(
-            &mut op,
-            &s,
-            mean_pressure,
-            1e-2 * settings.tolerance,
-            (4 * n).max(2000),
-            warm_start,
-        )
+    let (tolerance, cap) = if symmetric {
+        (1e-2 * settings.tolerance, (4 * n).max(2000))
     } else {
-        crate::polonsky_keer::solve(
-            &mut op,
-            &s,
-            mean_pressure,
-            PK_HANDOFF,
-            PK_HANDOFF_ITERATIONS,
-            warm_start,
-        )
+        (PK_HANDOFF, PK_HANDOFF_ITERATIONS)
     };
+    let contact = crate::polonsky_keer::solve(&mut op, &s, mean_pressure, tolerance, cap, warm_start);
     if symmetric && contact.converged {
         let mu = fx_over_fy(&contact.pressure);
         return Ok(SpectralSolution {
@@ -258,14 +245,13 @@ pub fn solve_spectral(
             }
         }
         if !changed {
-            let fx: f64 = -(0..n).map(|j| p[j] * surface.slope(x[j])).sum::<f64>() * dx;
-            let fy: f64 = p.iter().sum::<f64>() * dx;
+            let mu = fx_over_fy(&p);
             return Ok(SpectralSolution {
                 surface_height: w.iter().map(|wi| wi + c).collect(),
                 profile: s,
                 x,
                 pressure: p.iter().map(|v| v.max(0.0)).collect(),
-                mu: -fx / fy,
+                mu,
                 active_set_iterations: it,
                 linear_iterations,
             });
