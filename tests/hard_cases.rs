@@ -240,7 +240,10 @@ fn the_indefinite_tangent_case_converges_and_balances() {
 fn ab_25c_at_the_study_mesh() {
     let scene = Scene::load(
         &root().join("scenes/paper/AB_25C_joint40.ron"),
-        &["mesh.contact_size_um=0.25".into(), "loading.slide_increment_um=0.2222".into()],
+        &[
+            "mesh.contact_size_um=0.25".into(),
+            "loading.slide_increment_um=0.2222".into(),
+        ],
     )
     .unwrap();
     let start = std::time::Instant::now();

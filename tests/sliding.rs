@@ -187,7 +187,10 @@ fn elastic_sliding_on_a_steep_sine_with_half_spacing_steps() {
 fn finite_strain_viscoelastic_sliding_balances_energy() {
     let reference = reference("sliding");
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper/B_25C_joint40.ron");
-    let set = ["mesh.contact_size_um=0.25".to_string(), "loading.slide_increment_um=0.12".into()];
+    let set = [
+        "mesh.contact_size_um=0.25".to_string(),
+        "loading.slide_increment_um=0.12".into(),
+    ];
     let r = Simulation::new(Scene::load(&path, &set).unwrap())
         .unwrap()
         .run()
@@ -269,8 +272,16 @@ fn a_narrow_contact_left_automatic_is_resolved() {
     );
     // 1 µm elements, 5 nodes across: half elements at most, w/13.2 snapped down to h/3.
     let expected = 1.0 / (1.0 / (w / (1.1 * 12.0))).ceil();
-    assert!((s.requested_slide_increment_um - expected).abs() < 1e-9, "{}", s.requested_slide_increment_um);
-    assert!(s.resolving_increment().is_none(), "{} steps a crossing", s.steps_per_contact);
+    assert!(
+        (s.requested_slide_increment_um - expected).abs() < 1e-9,
+        "{}",
+        s.requested_slide_increment_um
+    );
+    assert!(
+        s.resolving_increment().is_none(),
+        "{} steps a crossing",
+        s.steps_per_contact
+    );
     assert!(s.steps_per_contact >= MIN_STEPS_PER_CONTACT);
 }
 
