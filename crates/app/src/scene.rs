@@ -220,9 +220,12 @@ impl Default for Loading {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub enum SolverSpec {
-    /// faer supernodal sparse LDLᵀ (default).
+    /// faer supernodal sparse LDLᵀ (default; LU under a Coulomb interface).
     #[default]
     FaerLdlt,
+    /// faer sparse LU, whatever the tangent (what a Coulomb interface selects; about 2× the
+    /// LDLᵀ's time and memory on a symmetric tangent, docs/speed.md "Scale").
+    FaerLu,
     /// Jacobi-preconditioned CG on sprs matrices (slow on near-incompressible rubber).
     SprsPcg {
         /// Relative residual tolerance.

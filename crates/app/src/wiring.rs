@@ -326,6 +326,7 @@ pub fn solver(scene: &Scene) -> Box<dyn LinearSolver> {
     match scene.numerics.solver {
         SolverSpec::FaerLdlt if scene.contact.interface_friction() > 0.0 => Box::new(FaerLu::default()),
         SolverSpec::FaerLdlt => Box::new(FaerLdlt::default()),
+        SolverSpec::FaerLu => Box::new(FaerLu::default()),
         SolverSpec::SprsPcg {
             tolerance,
             max_iterations,

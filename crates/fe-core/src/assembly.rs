@@ -42,10 +42,13 @@ impl CellModel {
             .geometry
             .par_iter()
             .zip(self.element_scatter.par_iter())
-            .zip(state.history_committed.par_chunks(slot))
+            .zip(state.history_committed.par_chunks_mut(slot))
             .zip(state.history_trial.par_chunks_mut(slot))
             .enumerate()
             .map(|(e, (((el, sc), h_old), h_new))| {
+                if !energies && hl > 0 {
+                    h_old[..hl].chunks_mut(hl / 4).for_each(|h| law.fold_history(dt, h));
+                }
                 let mut ul = [0.0; 8];
                 sc.gather(u, &mut ul);
                 q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], request).map_err(
@@ -70,10 +73,11 @@ impl CellModel {
             eval.potential += out.potential;
             eval.potential_scale += out.potential.abs();
             eval.dissipation += out.dissipation;
-            let k = out.tangent.transpose(); // column-major storage → row-major slice
+            // The element tangent is exactly symmetric (element::finish), so its column-major
+            // storage reads as the row-major slice `Scatter::add` takes.
             sc.add(
                 out.residual.as_slice(),
-                Some(k.as_slice()),
+                Some(out.tangent.as_slice()),
                 residual,
                 tangent.as_deref_mut(),
             );

@@ -141,6 +141,11 @@ pub trait Constitutive: Send + Sync {
     /// rate-dependent law can compute its per-step factors once instead of at every
     /// integration point. The law must still accept any `dt` in [`Constitutive::isochoric`].
     fn prepare_time_step(&mut self, _dt: f64) {}
+    /// Brings what a committed `history` caches for one time step up to `dt` (s) before the
+    /// stress-only passes of a step, so that they need not redo it at every iteration (a
+    /// viscoelastic law folds its decayed branch stresses into one sum). The cache is a pure
+    /// function of the history and `dt`; the default caches nothing.
+    fn fold_history(&self, _dt: f64, _history: &mut [f64]) {}
     /// The instantaneous (glassy) isochoric response at `f`, no history: for a viscoelastic
     /// law its base (`S_iso`, `∂P_iso/∂F`), for an elastic one its response. The default
     /// evaluates [`Constitutive::isochoric_stress`] with no history and so serves only laws

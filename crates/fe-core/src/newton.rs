@@ -3,6 +3,12 @@
 //! Convergence needs both the residual norm `‖R‖₂ ≤ residual_tolerance` and the last
 //! increment `‖Δu‖∞ ≤ increment_tolerance` (or a residual a thousand times below its
 //! tolerance, or an increment below a tenth of its tolerance with the residual within 100× its tolerance).
+//! After a full step the increment test uses the error left after the step instead of the
+//! step itself: with `ρ = ‖R_k‖/‖R_{k−1}‖ < 1` the contraction of the last step, the error
+//! left is `‖Δu‖∞ ρ/(1 − ρ)` when the error falls with the residual (the geometric tail of a
+//! linear rate ρ; ≈ `‖Δu‖∞ ρ` in the quadratic region). A Newton solve in its quadratic
+//! region thus stops one iteration earlier, once the last step has met both tests; a slow
+//! one (ρ > 1/2) is held to a tighter increment than before.
 //!
 //! Line search ([`LineSearch`]): the step is always halved while the trial state cannot be
 //! evaluated (an inverted element, a non-finite residual), up to `max_line_search` times. On
@@ -173,11 +179,19 @@ pub fn solve(
     let mut eval = system.evaluate(u, &mut r, Some(matrix), false)?;
     let force_controlled = system.force_controlled(prescribed);
     let mut res = masked_norm(&r, prescribed);
+    let mut res_before = f64::INFINITY;
     let mut inc = f64::INFINITY;
     let mut step_length = 0.0;
     for it in 0..=settings.max_iterations {
+        // The error left after a full step (module docs).
+        let rho = res / res_before;
+        let left = if step_length == 1.0 && rho < 1.0 {
+            inc * rho / (1.0 - rho)
+        } else {
+            inc
+        };
         let done = (res <= settings.residual_tolerance
-            && (inc <= settings.increment_tolerance || res <= 1e-3 * settings.residual_tolerance))
+            && (left <= settings.increment_tolerance || res <= 1e-3 * settings.residual_tolerance))
             || (inc <= 0.1 * settings.increment_tolerance && res <= 1e2 * settings.residual_tolerance);
         tracing::debug!(
             iteration = it,
@@ -223,6 +237,7 @@ pub fn solve(
         step_length = alpha;
         inc = alpha * du.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         eval = trial;
+        res_before = res;
         res = res_trial;
     }
     Err(FeError::NotConverged {
@@ -386,6 +401,85 @@ mod tests {
         fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolverError> {
             x[0] = b[0] / self.0;
             Ok(SolveStats::default())
+        }
+    }
+
+    /// `u + c u³ = 1 + c` (root 1) with the tangent `k (1 + 3c u²)`.
+    struct Cubic {
+        c: f64,
+        k: f64,
+    }
+
+    impl NonlinearSystem for Cubic {
+        fn evaluate(
+            &mut self,
+            u: &[f64],
+            residual: &mut [f64],
+            tangent: Option<&mut CscMatrix>,
+            _energies: bool,
+        ) -> Result<Evaluation, FeError> {
+            residual[0] = u[0] + self.c * u[0].powi(3) - 1.0 - self.c;
+            if let Some(t) = tangent {
+                t.values[0] = self.k * (1.0 + 3.0 * self.c * u[0] * u[0]);
+            }
+            Ok(Evaluation {
+                has_energies: true,
+                ..Evaluation::default()
+            })
+        }
+        fn has_potential(&self) -> bool {
+            false
+        }
+        fn force_controlled(&self, _prescribed: &[usize]) -> bool {
+            false
+        }
+    }
+
+    /// The increment test on the error left after a step: exact Newton (quadratic) and a
+    /// tangent 1.6× too stiff (linear, ρ ≈ 0.4) both stop with the error below the increment
+    /// tolerance, exact Newton one iteration before its last increment met the tolerance.
+    #[test]
+    fn the_increment_test_bounds_the_error_left() {
+        let settings = NewtonSettings {
+            residual_tolerance: 1e-6,
+            increment_tolerance: 1e-9,
+            line_search: LineSearch::None,
+            ..NewtonSettings::default()
+        };
+        for k in [1.0, 1.6] {
+            let mut u = [3.0];
+            let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
+            let c = solve(
+                &mut Cubic { c: 0.5, k },
+                &mut Scalar(1.0),
+                &mut matrix,
+                &mut u,
+                &[],
+                &settings,
+            )
+            .unwrap();
+            assert!(
+                (u[0] - 1.0).abs() <= settings.increment_tolerance,
+                "k {k}: error {}",
+                u[0] - 1.0
+            );
+            // Newton's own iterates from 3.0 to count the steps whose increment exceeds 1e-9.
+            if k == 1.0 {
+                let (mut x, mut big) = (3.0f64, 0);
+                loop {
+                    let dx = (x + 0.5 * x.powi(3) - 1.5) / (1.0 + 1.5 * x * x);
+                    x -= dx;
+                    big += 1;
+                    if dx.abs() <= settings.increment_tolerance {
+                        break;
+                    }
+                }
+                assert_eq!(
+                    c.iterations,
+                    big - 1,
+                    "exact Newton stops a step before its increment is tiny"
+                );
+            }
         }
     }
 

@@ -26,6 +26,15 @@
 //! over the A+B sliding run at 1 MPa (docs/paper-study.md). The work form books every closed cycle's loop
 //! area exactly whatever the measure; only the split of an open path between stored and
 //! dissipated carries the measure's finite-strain error.
+//!
+//! Folded history. Within a step the decayed branch stresses are fixed, so the Newton
+//! iterations need only their sum: `S = e∞ S_iso⁺ + H + (g − e∞)(S_iso⁺ − S_iso)` with
+//! `H = Σ e^{−ξ_i} Q_i` (Simo 1987, §4). The energy pass, which books the converged state,
+//! updates every branch and also folds `H` for its own time step into the history, and
+//! [`Constitutive::fold_history`] refolds a committed history for another time step once per
+//! step; a stress-only pass at the folded time step then costs O(1) instead of O(n) per point
+//! and leaves the branches unwritten (a procedure commits only the history of an energy pass).
+//! Without a fold for its time step it updates the branches as the energy pass does.
 
 use fe_core::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, VolumetricResponse};
 use nalgebra::Matrix2;
@@ -41,6 +50,11 @@ const NS: usize = 4;
 /// Stored for the step work after the branches: Green–Lagrange strain 11, 22, 12 (E33 = 0)
 /// and the base's isochoric energy `W_iso`.
 const NE: usize = 4;
+/// Stored last: the folded decayed branch stress `H = Σ e^{−ξ_i} Q_i` (11, 22, 12, 33) and
+/// the time step it was folded for (−1: none).
+const NF: usize = NS + 1;
+/// The time step of a history without a fold.
+const NO_FOLD: f64 = -1.0;
 
 /// Viscoelastic rubber at a fixed temperature.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +75,8 @@ pub struct Viscoelastic {
 struct PreparedStep {
     dt: f64,
     factors: Vec<BranchFactors>,
+    /// `g = e∞ + Σ e_i γ_i`.
+    g_alg: f64,
 }
 
 /// `e^{−ξ}`, `γ = (1 − e^{−ξ})/ξ` and `(1 − γ)/ξ` of one branch, `ξ = Δt/τ`.
@@ -183,9 +199,24 @@ impl Viscoelastic {
         history_new: &mut [f64],
     ) -> Result<IsochoricResponse, ConstitutiveError> {
         let (base, step) = self.base_step::<ENERGIES>(f, history_old)?;
-        let sums = self.update_branches::<ENERGIES>(dt, history_old, history_new, &base, &step);
         let n = self.prony.len();
-        history_new[NS * (1 + n)..NS * (1 + n) + NE].copy_from_slice(&step.state_new);
+        let fold_at = NS * (1 + n) + NE;
+        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
+        let sums = match prepared {
+            Some(p) if !ENERGIES && history_old[fold_at + NS] == dt => folded_sums(
+                self.prony.relaxed_fraction(),
+                p.g_alg,
+                &history_old[fold_at..fold_at + NS],
+                &step,
+            ),
+            _ => {
+                let (sums, fold) = self.update_branches::<ENERGIES>(dt, history_old, history_new, &base, &step);
+                history_new[fold_at..fold_at + NS].copy_from_slice(&fold);
+                history_new[fold_at + NS] = dt;
+                sums
+            }
+        };
+        history_new[NS * (1 + n)..fold_at].copy_from_slice(&step.state_new);
         history_new[..NS].copy_from_slice(&step.s_new);
         algorithmic_response(f, &base, &step, &sums)
     }
@@ -244,7 +275,8 @@ impl Viscoelastic {
     }
 
     /// Updates the branch stresses `Q_i` into `history_new` and sums `S = e∞ S_iso + Σ Q_i`,
-    /// `g = e∞ + Σ e_i γ_i` and (`ENERGIES`) the stored energy and the step's dissipation.
+    /// `g = e∞ + Σ e_i γ_i` and (`ENERGIES`) the stored energy and the step's dissipation;
+    /// also returns the updated branches' fold `Σ e^{−ξ_i} Q_i⁺` for the same time step.
     #[inline]
     fn update_branches<const ENERGIES: bool>(
         &self,
@@ -253,7 +285,7 @@ impl Viscoelastic {
         history_new: &mut [f64],
         base: &IsochoricResponse,
         step: &BaseStep,
-    ) -> BranchSums {
+    ) -> (BranchSums, [f64; NS]) {
         let e_inf = self.prony.relaxed_fraction();
         let mut sums = BranchSums {
             total: std::array::from_fn(|k| e_inf * step.s_new[k]),
@@ -261,6 +293,7 @@ impl Viscoelastic {
             stored: if ENERGIES { e_inf * base.stored_energy } else { 0.0 },
             dissipation: 0.0,
         };
+        let mut fold = [0.0; NS];
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
             let e = term.fraction;
@@ -269,8 +302,9 @@ impl Viscoelastic {
             let (decay, gam) = (bf.decay, bf.gamma);
             let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * step.ds[k]);
             history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
-            for (t, q) in sums.total.iter_mut().zip(&q_new) {
+            for ((t, h), q) in sums.total.iter_mut().zip(fold.iter_mut()).zip(&q_new) {
                 *t += q;
+                *h += decay * q;
             }
             sums.g_alg += e * gam;
             if ENERGIES && e > 0.0 {
@@ -279,7 +313,20 @@ impl Viscoelastic {
                 sums.dissipation += dissipated;
             }
         }
-        sums
+        (sums, fold)
+    }
+}
+
+/// The branch sums of a stress-only pass from the fold `h = Σ e^{−ξ_i} Q_i` of the committed
+/// branches at this time step: `S = e∞ S_iso⁺ + H + (g − e∞) ΔS_iso`, no energies.
+#[inline]
+fn folded_sums(e_inf: f64, g_alg: f64, h: &[f64], step: &BaseStep) -> BranchSums {
+    let memory = g_alg - e_inf;
+    BranchSums {
+        total: std::array::from_fn(|k| e_inf * step.s_new[k] + h[k] + memory * step.ds[k]),
+        g_alg,
+        stored: 0.0,
+        dissipation: 0.0,
     }
 }
 
@@ -396,7 +443,14 @@ impl Constitutive for Viscoelastic {
     }
 
     fn history_len(&self) -> usize {
-        NS * (1 + self.prony.len()) + NE
+        NS * (1 + self.prony.len()) + NE + NF
+    }
+
+    fn init_history(&self, history: &mut [f64]) {
+        history.iter_mut().for_each(|h| *h = 0.0);
+        if let Some(dt) = history.last_mut() {
+            *dt = NO_FOLD;
+        }
     }
 
     fn isochoric(
@@ -421,9 +475,33 @@ impl Constitutive for Viscoelastic {
 
     fn prepare_time_step(&mut self, dt: f64) {
         if self.prepared.as_ref().is_none_or(|p| p.dt != dt) {
-            let factors = self.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
-            self.prepared = Some(PreparedStep { dt, factors });
+            let factors: Vec<BranchFactors> = self.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
+            // Summed in the branch loop's order, so that both paths give the same bits.
+            let g_alg = self
+                .prony
+                .terms()
+                .iter()
+                .zip(&factors)
+                .fold(self.prony.relaxed_fraction(), |g, (t, f)| g + t.fraction * f.gamma);
+            self.prepared = Some(PreparedStep { dt, factors, g_alg });
         }
+    }
+
+    fn fold_history(&self, dt: f64, history: &mut [f64]) {
+        let n = self.prony.len();
+        let fold_at = NS * (1 + n) + NE;
+        if history[fold_at + NS] == dt {
+            return;
+        }
+        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
+        let mut fold = [0.0; NS];
+        for (i, &tau) in self.times.iter().enumerate() {
+            let decay = prepared.map_or_else(|| branch_factors(dt, tau).decay, |p| p.factors[i].decay);
+            let q = &history[NS * (i + 1)..NS * (i + 2)];
+            fold.iter_mut().zip(q).for_each(|(h, q)| *h += decay * q);
+        }
+        history[fold_at..fold_at + NS].copy_from_slice(&fold);
+        history[fold_at + NS] = dt;
     }
 
     fn instantaneous(&self, f: &Matrix2<f64>) -> Result<IsochoricResponse, ConstitutiveError> {

@@ -335,6 +335,46 @@ fn incremental_potential_is_the_stress_potential_and_the_stress_path_matches() {
     }
 }
 
+/// The folded history (Simo's `H = Σ e^{−ξ_i} Q_i`, the module doc): a stress-only pass of a
+/// prepared law from a history folded for its time step (by the energy pass of the step before,
+/// or refolded by `fold_history` for another one) gives the stress, tangent and potential of
+/// the full branch update to round-off, on 40 terms over 24 decades and time steps from 1e−9 to
+/// 1e6 s; with the fold's time step changed by one part in 1e12 it falls back to the update.
+#[test]
+fn the_folded_history_gives_the_full_update() {
+    let mut l = law(&spectrum(40, 24.0), 2e3);
+    let f = Matrix2::new(1.2, 0.3, -0.05, 0.85);
+    let path = [Matrix2::new(1.1, 0.2, 0.0, 0.95), Matrix2::new(1.3, 0.1, -0.1, 0.8)];
+    for dt in [1e-9, 1e-3, 1.0, 1e6] {
+        l.prepare_time_step(dt);
+        // Folded by the energy pass at `dt`.
+        let (_, folded) = drive(&l, &path, dt);
+        // Folded at another time step, then refolded.
+        let (_, mut refolded) = drive(&l, &path, 0.37 * dt);
+        l.fold_history(dt, &mut refolded);
+        let mut hn = folded.clone();
+        let full = l.isochoric(&f, dt, &folded, &mut hn).unwrap();
+        let mut unfolded = folded.clone();
+        *unfolded.last_mut().unwrap() = dt * (1.0 + 1e-12);
+        let full_refolded = l.isochoric(&f, dt, &refolded, &mut hn).unwrap();
+        for (history, reference) in [(&folded, &full), (&refolded, &full_refolded), (&unfolded, &full)] {
+            let mut hs = history.clone();
+            let fast = l.isochoric_stress(&f, dt, history, &mut hs).unwrap();
+            let scale = reference.stress.abs().max();
+            assert!(
+                (fast.stress - reference.stress).abs().max() <= 1e-13 * scale,
+                "dt {dt}: stress {} against {}",
+                fast.stress,
+                reference.stress
+            );
+            assert!((fast.tangent - reference.tangent).abs().max() <= 1e-13 * reference.tangent.abs().max());
+            assert!((fast.potential - reference.potential).abs() <= 1e-13 * reference.potential.abs().max(1.0));
+        }
+        // The fold is a cache: the branches it was made from are the energy pass's.
+        assert_ne!(full.stress, full_refolded.stress);
+    }
+}
+
 /// Stress power `P : ΔF` over the steps `from..to` (trapezoid) and the dissipation booked there.
 fn stress_work(fs: &[Matrix2<f64>], out: &[fe_core::IsochoricResponse], from: usize, to: usize) -> (f64, f64) {
     let mut work = 0.0;
