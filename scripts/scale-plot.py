@@ -13,8 +13,9 @@ rows = [r for r in csv.DictReader((out / "scale.csv").open()) if r["dofs"]]
 lines = ["| solver | h (µm) | DOFs | Newton | assembly (s) | factorisation (s) | solve (s) | wall (s) | peak (MiB) |",
          "|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
-    lines.append(f"| {r['solver']} | {r['h_um']} | {int(r['dofs']):,} | {r['newton']} | {float(r['assembly_s']):.3g} | "
-                 f"{float(r['factorisation_s']):.3g} | {float(r['solve_s']):.3g} | {float(r['wall_s']):.3g} | {r['peak_mib']} |".replace(",", " ", 0))
+    dofs = f"{int(r['dofs']):,}".replace(",", " ")
+    lines.append(f"| {r['solver']} | {r['h_um']} | {dofs} | {r['newton']} | {float(r['assembly_s']):.3g} | "
+                 f"{float(r['factorisation_s']):.3g} | {float(r['solve_s']):.3g} | {float(r['wall_s']):.3g} | {r['peak_mib']} |")
 (out / "scale.md").write_text("\n".join(lines) + "\n")
 print("\n".join(lines))
 
