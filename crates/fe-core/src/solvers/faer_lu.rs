@@ -1,5 +1,6 @@
 //! Direct solver for non-symmetric tangents (a slipping Coulomb interface): faer's sparse LU
-//! with COLAMD ordering; the symbolic analysis is done once (the pattern is fixed) and reused.
+//! with COLAMD ordering; the symbolic analysis is done once (the pattern is fixed) and reused,
+//! and so is the kept copy of the matrix that the refinement step multiplies by.
 //! One step of iterative refinement follows each solve (DEPENDENCIES.md saw 2e-8 residuals
 //! from the plain LU on large systems).
 
@@ -44,7 +45,14 @@ impl LinearSolver for FaerLu {
         }
         let mat = SparseColMatRef::new(sym_a, &a.values);
         self.lu = Some(Lu::try_new_with_symbolic(sym.clone(), mat).map_err(|e| error(format!("{e:?}")))?);
-        self.matrix = Some(a.clone());
+        // The matrix for the refinement step: its values copied into the kept copy when the
+        // pattern is the same (a model's pattern is fixed), instead of a new clone each time.
+        match &mut self.matrix {
+            Some(m) if m.n == a.n && m.col_ptr == a.col_ptr && m.row_idx == a.row_idx => {
+                m.values.copy_from_slice(&a.values)
+            }
+            kept => *kept = Some(a.clone()),
+        }
         Ok(())
     }
 
