@@ -357,23 +357,23 @@ mod tests {
     use super::*;
     use crate::linear_solver::{SolveStats, SolverError};
 
-    /// A one-unknown system whose residual stays at `floor` whatever `u` (a residual floor
-    /// above the tolerance) with a stiff tangent: the increments stall.
-    struct Floor {
-        floor: f64,
+    /// A one-unknown system: residual `r(u)` and tangent `k(u)`.
+    struct OneUnknown<R: Fn(f64) -> f64, K: Fn(f64) -> f64> {
+        residual: R,
+        tangent: K,
     }
 
-    impl NonlinearSystem for Floor {
+    impl<R: Fn(f64) -> f64, K: Fn(f64) -> f64> NonlinearSystem for OneUnknown<R, K> {
         fn evaluate(
             &mut self,
-            _u: &[f64],
+            u: &[f64],
             residual: &mut [f64],
             tangent: Option<&mut CscMatrix>,
             _energies: bool,
         ) -> Result<Evaluation, FeError> {
-            residual[0] = self.floor;
-            if let Some(k) = tangent {
-                k.values[0] = 1e12;
+            residual[0] = (self.residual)(u[0]);
+            if let Some(t) = tangent {
+                t.values[0] = (self.tangent)(u[0]);
             }
             Ok(Evaluation {
                 has_energies: true,
@@ -404,37 +404,6 @@ mod tests {
         }
     }
 
-    /// `u + c u³ = 1 + c` (root 1) with the tangent `k (1 + 3c u²)`.
-    struct Cubic {
-        c: f64,
-        k: f64,
-    }
-
-    impl NonlinearSystem for Cubic {
-        fn evaluate(
-            &mut self,
-            u: &[f64],
-            residual: &mut [f64],
-            tangent: Option<&mut CscMatrix>,
-            _energies: bool,
-        ) -> Result<Evaluation, FeError> {
-            residual[0] = u[0] + self.c * u[0].powi(3) - 1.0 - self.c;
-            if let Some(t) = tangent {
-                t.values[0] = self.k * (1.0 + 3.0 * self.c * u[0] * u[0]);
-            }
-            Ok(Evaluation {
-                has_energies: true,
-                ..Evaluation::default()
-            })
-        }
-        fn has_potential(&self) -> bool {
-            false
-        }
-        fn force_controlled(&self, _prescribed: &[usize]) -> bool {
-            false
-        }
-    }
-
     /// The increment test on the error left after a step: exact Newton (quadratic) and a
     /// tangent 1.6× too stiff (linear, ρ ≈ 0.4) both stop with the error below the increment
     /// tolerance, exact Newton one iteration before its last increment met the tolerance.
@@ -450,7 +419,11 @@ mod tests {
             let mut u = [3.0];
             let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
             let c = solve(
-                &mut Cubic { c: 0.5, k },
+                // `u + u³/2 = 3/2` (root 1), its tangent scaled by k.
+                &mut OneUnknown {
+                    residual: |u: f64| u + 0.5 * u.powi(3) - 1.5,
+                    tangent: |u: f64| k * (1.0 + 1.5 * u * u),
+                },
                 &mut Scalar(1.0),
                 &mut matrix,
                 &mut u,
@@ -496,7 +469,11 @@ mod tests {
         let on_floor = |floor: f64| {
             let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
             solve(
-                &mut Floor { floor },
+                // A residual floor above the tolerance under a stiff tangent: the increments stall.
+                &mut OneUnknown {
+                    residual: |_| floor,
+                    tangent: |_| 1e12,
+                },
                 &mut Scalar(1.0),
                 &mut matrix,
                 &mut [0.0],
