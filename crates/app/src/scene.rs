@@ -223,8 +223,9 @@ pub enum SolverSpec {
     /// faer supernodal sparse LDLᵀ (default; LU under a Coulomb interface).
     #[default]
     FaerLdlt,
-    /// faer sparse LU, whatever the tangent (what a Coulomb interface selects; about 2× the
-    /// LDLᵀ's time and memory on a symmetric tangent, docs/speed.md "Scale").
+    /// faer sparse LU, whatever the tangent (what a Coulomb interface selects; 5.5–13× the
+    /// LDLᵀ's factorisation time and 1.4–5× its memory on a symmetric tangent, docs/speed.md
+    /// "Scale").
     FaerLu,
     /// Jacobi-preconditioned CG on sprs matrices (slow on near-incompressible rubber).
     SprsPcg {

@@ -96,6 +96,12 @@ fn branch_factors(dt: f64, tau: f64) -> BranchFactors {
     }
 }
 
+/// Branch `i`'s factors at `dt`: the prepared step's (when it is for `dt`), else computed.
+#[inline]
+fn factors_of(prepared: Option<&PreparedStep>, i: usize, dt: f64, tau: f64) -> BranchFactors {
+    prepared.map_or_else(|| branch_factors(dt, tau), |p| p.factors[i])
+}
+
 fn dev_norm2(s: &[f64]) -> f64 {
     let m = (s[0] + s[1] + s[3]) / 3.0;
     (s[0] - m).powi(2) + (s[1] - m).powi(2) + (s[3] - m).powi(2) + 2.0 * s[2] * s[2]
@@ -298,7 +304,7 @@ impl Viscoelastic {
         for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
             let e = term.fraction;
             let q_old = &history_old[NS * (i + 1)..NS * (i + 2)];
-            let bf = prepared.map_or_else(|| branch_factors(dt, tau), |p| p.factors[i]);
+            let bf = factors_of(prepared, i, dt, tau);
             let (decay, gam) = (bf.decay, bf.gamma);
             let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * step.ds[k]);
             history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
@@ -496,7 +502,7 @@ impl Constitutive for Viscoelastic {
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         let mut fold = [0.0; NS];
         for (i, &tau) in self.times.iter().enumerate() {
-            let decay = prepared.map_or_else(|| branch_factors(dt, tau).decay, |p| p.factors[i].decay);
+            let decay = factors_of(prepared, i, dt, tau).decay;
             let q = &history[NS * (i + 1)..NS * (i + 2)];
             fold.iter_mut().zip(q).for_each(|(h, q)| *h += decay * q);
         }
