@@ -406,8 +406,23 @@ pub struct SweepArgs {
 /// `hysfric bench`.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// Scene file (RON). Omit it to time the built-in default scene.
+    /// Scene file (RON). Omit it to time the built-in default scene (with --ladder: the
+    /// three built-in cells).
     pub scene: Option<PathBuf>,
+    /// Run the refinement ladder instead: per cell, the Accurate preset with one knob moved
+    /// at a time (face element, slide increment, block height, Prony fold, Newton and steady
+    /// tolerances), the Fast preset, the defaults and a finest rung; µ_force and penetration
+    /// errors against the finest rung, wall time against Accurate. Cells: A and B at 25 °C
+    /// and A at −35 °C, or the scene given. Writes OUT/ladder.md, .csv and .svg; a rung
+    /// already done is skipped.
+    #[arg(long)]
+    pub ladder: bool,
+    /// With --ladder: the output directory.
+    #[arg(long, default_value = "out/ladder", requires = "ladder")]
+    pub out: PathBuf,
+    /// With --ladder: rungs run side by side, at least 1 [default: number of cores].
+    #[arg(long, requires = "ladder", value_parser = clap::value_parser!(u64).range(1..))]
+    pub jobs: Option<u64>,
     /// Number of runs, at least 1.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..))]
     pub repeat: u64,

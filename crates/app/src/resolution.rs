@@ -6,12 +6,16 @@
 //! * the face element size `h = min(0.25 µm, λ_min/8, w/N_e)`: [`Targets::elements_per_contact`]
 //!   face elements across the narrowest patch;
 //! * the transient's slide increment `Δs = min(λ_min/50, w/(1.1 N_s))`, snapped down to the
-//!   face elements: [`MIN_STEPS_PER_CONTACT`] steps a crossing (the threshold of the run's
+//!   face elements: [`crate::output::MIN_STEPS_PER_CONTACT`] steps a crossing (the threshold of the run's
 //!   warning too, with a margin for the finite-element contact's narrower width), and at most half a face
 //!   element while the contact holds fewer than [`FEW_NODES`] nodes: whole-element steps
 //!   alias the node-by-node cogging of so small a contact (surface B at 25 °C, about 12 nodes:
 //!   µ_energy 2.9 % from µ_force with whole-element steps, 1.5 % with half ones;
 //!   `fe_core::procedures::increment::snapped_increment`).
+//!
+//! `preset: Fast` halves the elements and steps across the contact and lifts the caps to
+//! 1 µm and λ_min/25, without the half-element steps ([`Targets::with_preset`],
+//! `crate::preset`).
 //!
 //! A value the scene gives is kept (the run still warns when it under-resolves the contact);
 //! every run reports which applied and why (`summary.json`: `resolution`, and the `accuracy`
@@ -21,7 +25,6 @@ use fe_core::RoughSurface;
 use material::linear_viscoelastic::LinearViscoelastic;
 use serde::Serialize;
 
-use crate::output::MIN_STEPS_PER_CONTACT;
 use crate::scene::{Procedure, Scene};
 use crate::simulation::face;
 use crate::wiring::MIN_ELEMENTS_PER_WAVELENGTH;
@@ -47,25 +50,45 @@ pub struct Targets {
     pub elements_per_contact: f64,
     /// Slide steps across it (transient).
     pub steps_per_contact: f64,
+    /// Largest face element, µm (before the λ_min/8 cap).
+    pub largest_contact_size_um: f64,
+    /// The largest slide increment is λ_min over this.
+    pub steps_per_wavelength: f64,
+    /// Half-element steps on a contact of fewer than [`FEW_NODES`] nodes.
+    pub cogging_cap: bool,
 }
 
 impl Targets {
-    /// The targets of `procedure`: the transient 12 elements and 12 steps across the narrowest
-    /// patch (A at −35 °C: µ_force 0.0351 in 14 steps against 0.0353 in 28, the spectral
-    /// estimate 0.0354; docs/paper-study.md, "Slide increment and narrow contacts"); the steady
-    /// state, whose graded face makes fine columns cheap, 24 elements (B at −50 °C: 14 elements
-    /// 1.3 % from the finest rung of its ladder, 27 within 0.4 %; docs/steady-state.md).
+    /// The targets of `procedure` without a preset: the transient 12 elements and 12 steps
+    /// across the narrowest patch (A at −35 °C: µ_force 0.0351 in 14 steps against 0.0353 in
+    /// 28, the spectral estimate 0.0354; docs/paper-study.md, "Slide increment and narrow
+    /// contacts"); the steady state, whose graded face makes fine columns cheap, 24 elements
+    /// (B at −50 °C: 14 elements 1.3 % from the finest rung of its ladder, 27 within 0.4 %;
+    /// docs/steady-state.md).
     pub fn of(procedure: Procedure) -> Self {
-        match procedure {
-            Procedure::Transient => Self {
-                elements_per_contact: 12.0,
-                steps_per_contact: MIN_STEPS_PER_CONTACT,
-            },
-            Procedure::SteadyState => Self {
-                elements_per_contact: 24.0,
-                steps_per_contact: MIN_STEPS_PER_CONTACT,
-            },
+        Self::with_preset(procedure, None)
+    }
+
+    /// The targets of `procedure` under `preset` (`crate::preset`: `Fast` halves the
+    /// elements and steps across the contact).
+    pub fn with_preset(procedure: Procedure, preset: Option<crate::preset::Preset>) -> Self {
+        let k = crate::preset::resolution_knobs(preset);
+        let per_contact = match procedure {
+            Procedure::Transient => k.elements_per_contact,
+            Procedure::SteadyState => 2.0 * k.elements_per_contact,
+        };
+        Self {
+            elements_per_contact: per_contact,
+            steps_per_contact: k.steps_per_contact,
+            largest_contact_size_um: k.largest_contact_size_um,
+            steps_per_wavelength: k.steps_per_wavelength,
+            cogging_cap: k.cogging_cap,
         }
+    }
+
+    /// The targets of `scene`.
+    pub fn of_scene(scene: &Scene) -> Self {
+        Self::with_preset(scene.procedure(), scene.preset)
     }
 }
 
@@ -98,6 +121,9 @@ pub struct Resolution {
     pub spectral_patches: usize,
     /// The choice in words.
     pub reason: String,
+    /// The Prony terms folded outside the run's band (`crate::preset::band_material`; `null`
+    /// without a preset that folds).
+    pub prony_band: Option<crate::preset::BandChoice>,
     /// The spectral patches (µm, `[left, right]`) and the grid they were found on, for the
     /// steady state's face placement.
     #[serde(skip)]
@@ -115,9 +141,15 @@ impl Resolution {
     }
 }
 
-/// The largest face element size `surface` admits, µm: the default, at most λ_min/8.
+/// The largest face element size `surface` admits without a preset, µm: the default, at
+/// most λ_min/8.
 pub fn largest_contact_size(surface: &dyn RoughSurface) -> f64 {
-    DEFAULT_CONTACT_SIZE_UM.min(surface.shortest_wavelength() / MIN_ELEMENTS_PER_WAVELENGTH)
+    largest_size(surface, DEFAULT_CONTACT_SIZE_UM)
+}
+
+/// `largest` µm, at most λ_min/8 of `surface`.
+fn largest_size(surface: &dyn RoughSurface, largest: f64) -> f64 {
+    largest.min(surface.shortest_wavelength() / MIN_ELEMENTS_PER_WAVELENGTH)
 }
 
 /// The face element size for contact patches `patches` (µm) under `targets`: `w/N_e` for
@@ -125,8 +157,8 @@ pub fn largest_contact_size(surface: &dyn RoughSurface) -> f64 {
 /// at least what [`MAX_UNIFORM_COLUMNS`] allows on the transient's uniform face; with the
 /// size, whether that floor held it back.
 pub fn contact_size_for(scene: &Scene, surface: &dyn RoughSurface, patches: &[[f64; 2]]) -> (f64, bool) {
-    let targets = Targets::of(scene.procedure());
-    let mut largest = largest_contact_size(surface);
+    let targets = Targets::of_scene(scene);
+    let mut largest = largest_size(surface, targets.largest_contact_size_um);
     if let Some(c) = scene.mesh.coarse_size_um {
         largest = largest.min(c);
     }
@@ -161,10 +193,10 @@ fn narrowest(patches: &[[f64; 2]]) -> Option<f64> {
 /// snapped down (to `h/m` or a whole number of elements, never up), so that the run's own
 /// count, over the finite-element contact, meets the target it warns below.
 pub fn slide_increment_for(surface: &dyn RoughSurface, h: f64, w: Option<f64>, targets: Targets) -> f64 {
-    let mut ds = surface.shortest_wavelength() / 50.0;
+    let mut ds = surface.shortest_wavelength() / targets.steps_per_wavelength;
     if let Some(w) = w {
         ds = ds.min(w / (WIDTH_MARGIN * targets.steps_per_contact));
-        if w / h < FEW_NODES {
+        if targets.cogging_cap && w / h < FEW_NODES {
             ds = ds.min(0.5 * h);
         }
     }
@@ -220,7 +252,7 @@ pub fn choose(scene: &Scene, linear: &LinearViscoelastic, surface: &dyn RoughSur
             (h, Source::Automatic)
         }
     };
-    let targets = Targets::of(scene.procedure());
+    let targets = Targets::of_scene(scene);
     let (ds, source_ds) = match (wants_ds, given_ds) {
         (false, _) => (None, None),
         (true, Some(ds)) => (Some(ds), Some(Source::Scene)),
@@ -258,6 +290,7 @@ pub fn choose(scene: &Scene, linear: &LinearViscoelastic, surface: &dyn RoughSur
         narrowest_patch_um: w,
         spectral_patches: list.len(),
         reason,
+        prony_band: None,
         patches,
     }
 }
@@ -307,10 +340,11 @@ fn describe(
             ));
             if let Some((ds, _)) = ds {
                 text.push_str(&format!(
-                    ", crossed in {:.1} steps (target {}, λ_min/50 = {:.4} µm)",
+                    ", crossed in {:.1} steps (target {}, λ_min/{} = {:.4} µm)",
                     w / ds,
                     targets.steps_per_contact,
-                    surface.shortest_wavelength() / 50.0
+                    targets.steps_per_wavelength,
+                    surface.shortest_wavelength() / targets.steps_per_wavelength
                 ));
             }
         }

@@ -22,6 +22,7 @@ use surface::SurfaceSpec;
 
 use crate::error::AppError;
 use crate::overrides::Document;
+pub use crate::preset::Preset;
 
 /// The built-in default scene of `hysfric run` (surface A of the reference study).
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.ron");
@@ -30,6 +31,10 @@ pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.ron");
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// The accuracy the scene aims at: `Fast` or `Accurate` (`crate::preset`), filling the
+    /// keys it sets that the scene leaves out. Absent: the plain defaults.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<Preset>,
     /// The rigid counter-surface.
     pub surface: SurfaceSpec,
     /// The rubber.
@@ -304,6 +309,14 @@ pub struct Numerics {
     /// Newton line search: `Energy` (default: the total potential must decrease),
     /// `Residual` (the residual norm must decrease) or `None` (full steps).
     pub line_search: LineSearchSpec,
+    /// Transient sliding: fold the Prony terms whose relaxation time at the scene's
+    /// temperature lies more than this factor below the slide's time step into the relaxed
+    /// modulus, and those more than this factor above the run's duration into the glassy one
+    /// (`material::band`; the fold changes the response by about the folded fractions over the
+    /// margin). `0` keeps every term. Default: the preset's (`Accurate` 1000, `Fast` 100;
+    /// without a preset 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prony_band_margin: Option<f64>,
 }
 
 impl Default for Numerics {
@@ -314,13 +327,58 @@ impl Default for Numerics {
             relative_tolerance: 1e-8,
             max_iterations: 25,
             line_search: LineSearchSpec::Energy,
+            prony_band_margin: None,
         }
     }
 }
 
 impl Scene {
-    /// Parses RON text; `origin` names the source in error messages.
+    /// Parses RON text; `origin` names the source in error messages. A preset fills the keys
+    /// it sets that the text leaves out (relative paths from the working directory).
     pub fn from_ron(text: &str, origin: &str) -> Result<Self, AppError> {
+        Self::from_ron_with_overrides(text, origin, &[])
+    }
+
+    /// Parses RON text after applying `--set key.path=value` overrides.
+    pub fn from_ron_with_overrides(text: &str, origin: &str, overrides: &[String]) -> Result<Self, AppError> {
+        Self::parse(text, origin, overrides, None)
+    }
+
+    /// Parses RON text after `overrides`, with relative paths from `base_dir`, and fills the
+    /// preset's keys that neither the text nor the overrides give.
+    fn parse(text: &str, origin: &str, overrides: &[String], base_dir: Option<&Path>) -> Result<Self, AppError> {
+        let syntax = |e: crate::overrides::SyntaxError| AppError::Scene {
+            origin: origin.to_string(),
+            line: e.line,
+            column: e.column,
+            message: e.message,
+        };
+        let (mut scene, doc) = if overrides.is_empty() {
+            (Self::parse_plain(text, origin)?, None)
+        } else {
+            let mut doc = Document::parse(text).map_err(syntax)?;
+            for o in overrides {
+                doc.apply(o).map_err(AppError::Override)?;
+            }
+            let scene = Self::parse_plain(
+                &doc.to_ron(),
+                &format!("{origin} (after --set {})", overrides.join(" --set ")),
+            )?;
+            (scene, Some(doc))
+        };
+        scene.base_dir = base_dir.map(Path::to_path_buf);
+        if scene.preset.is_some() {
+            let doc = match doc {
+                Some(d) => d,
+                None => Document::parse(text).map_err(syntax)?,
+            };
+            crate::preset::fill(&mut scene, |path| doc.contains(path))?;
+        }
+        Ok(scene)
+    }
+
+    /// Parses RON text as it is (serde's defaults, no preset).
+    fn parse_plain(text: &str, origin: &str) -> Result<Self, AppError> {
         material::spec::ron_options()
             .from_str(text)
             .map_err(|e| AppError::Scene {
@@ -331,35 +389,13 @@ impl Scene {
             })
     }
 
-    /// Parses RON text after applying `--set key.path=value` overrides.
-    pub fn from_ron_with_overrides(text: &str, origin: &str, overrides: &[String]) -> Result<Self, AppError> {
-        if overrides.is_empty() {
-            return Self::from_ron(text, origin);
-        }
-        let mut doc = Document::parse(text).map_err(|e| AppError::Scene {
-            origin: origin.to_string(),
-            line: e.line,
-            column: e.column,
-            message: e.message,
-        })?;
-        for o in overrides {
-            doc.apply(o).map_err(AppError::Override)?;
-        }
-        Self::from_ron(
-            &doc.to_ron(),
-            &format!("{origin} (after --set {})", overrides.join(" --set ")),
-        )
-    }
-
     /// Reads a scene file.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Self, AppError> {
         let text = fe_core::input_file::read_text(path).map_err(|source| AppError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        let mut scene = Self::from_ron_with_overrides(&text, &path.display().to_string(), overrides)?;
-        scene.base_dir = path.parent().map(|p| p.to_path_buf());
-        Ok(scene)
+        Self::parse(&text, &path.display().to_string(), overrides, path.parent())
     }
 
     /// The built-in default scene.

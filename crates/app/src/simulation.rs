@@ -21,9 +21,7 @@ pub use crate::checkpoint::Checkpointing;
 use crate::checkpoint::Keeper;
 use crate::error::AppError;
 use crate::output::fields::FieldSeries;
-use crate::output::{
-    ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference, MIN_STEPS_PER_CONTACT,
-};
+use crate::output::{ModelDescription, RunResult, RunSummary, SlidingSummary, Timings, WestergaardReference};
 use crate::progress::SlideProgress;
 use crate::scene::Scene;
 use crate::wiring;
@@ -52,6 +50,9 @@ pub struct Simulation {
     given_face: bool,
     /// The face element size and slide increment used, and why (`crate::resolution`).
     resolution: crate::resolution::Resolution,
+    /// The material the law is built from: the scene's, resolved, with the preset's band
+    /// fold (`crate::preset::band_material`).
+    law_material: material::spec::MaterialSpec,
 }
 
 impl Simulation {
@@ -75,6 +76,18 @@ impl Simulation {
         let resolution = crate::resolution::choose(&scene, &linear, surface.as_ref());
         tracing::info!("resolution: {}", resolution.reason);
         let scene = resolution.applied_to(scene);
+        let (law_material, band) = crate::preset::band_material(&scene, surface.as_ref())?;
+        let mut resolution = resolution;
+        if let Some(b) = band {
+            resolution.reason.push_str("; ");
+            resolution.reason.push_str(&b.describe());
+            tracing::info!("{}", b.describe());
+            resolution.prony_band = Some(b);
+        }
+        let law = match band {
+            Some(_) => law_material.build(scene.temperature_c, None)?,
+            None => law,
+        };
         let loading_modulus = wiring::penalty_modulus(&scene, &linear, law.as_ref(), surface.as_ref())?;
         let steady = scene.procedure() == crate::scene::Procedure::SteadyState;
         let given_face = given.is_some() || (steady && scene.mesh.face_patches_um.is_some());
@@ -103,6 +116,7 @@ impl Simulation {
             fields_dir: None,
             given_face,
             resolution,
+            law_material,
         })
     }
 
@@ -110,7 +124,7 @@ impl Simulation {
     /// re-placed refinement).
     fn rebuild(&mut self, face: FaceSpacing) -> Result<(), AppError> {
         let surface = self.scene.surface.build_in(self.scene.base_dir.as_deref())?;
-        let law = wiring::material(&self.scene)?;
+        let law = self.law_material.build(self.scene.temperature_c, None)?;
         let mesh = CellMesh::build(&wiring::mesh_settings(&self.scene, surface.period(), face))?;
         let parts = wiring::cell_parts(&self.scene, mesh, surface, law, self.loading_modulus)?;
         self.model = CellModel::new(parts)?;
@@ -468,13 +482,15 @@ impl Simulation {
             slide_increment_um: used,
             requested_slide_increment_um: s.slide_increment,
             steps_per_contact: patch_width / used,
+            wanted_steps_per_contact: crate::resolution::Targets::of_scene(&self.scene).steps_per_contact,
         };
         if let Some(resolving) = summary.resolving_increment() {
             tracing::warn!(
                 "the rubber crosses a contact patch in {:.1} slide steps of {:.4} µm (fewer than \
-                 {MIN_STEPS_PER_CONTACT}): µ_force may be several per cent low; set loading.slide_increment_um \
+                 {}): µ_force may be several per cent low; set loading.slide_increment_um \
                  to at most {resolving:.3}",
                 summary.steps_per_contact,
+                summary.wanted_steps_per_contact,
                 summary.slide_increment_um
             );
         }

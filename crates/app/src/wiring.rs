@@ -202,6 +202,13 @@ pub fn validate_loading(scene: &Scene) -> Result<(), AppError> {
             "numerics.relative_tolerance must lie in (0, 1)".into(),
         ));
     }
+    if let Some(m) = scene.numerics.prony_band_margin {
+        if !(m == 0.0 || (m.is_finite() && m >= 1.0)) {
+            return Err(AppError::Invalid(format!(
+                "numerics.prony_band_margin must be 0 (keep every Prony term) or a factor of at least 1, got {m}"
+            )));
+        }
+    }
     validate_steady_state(scene)
 }
 

@@ -8,6 +8,7 @@
 //! them; [`tangent_check`] compares any law's tangent with finite differences of its stress;
 //! [`spec`] reads scene and material files (RON).
 
+pub mod band;
 pub mod dmta;
 pub mod elastic;
 pub mod error;

@@ -9,6 +9,9 @@ use crate::simulation::Simulation;
 /// Runs a scene (finite element) `--repeat` times and prints the median wall time and the
 /// last run's split.
 pub fn bench(args: BenchArgs) -> Result<(), AppError> {
+    if args.ladder {
+        return ladder(&args);
+    }
     let scene = super::load(args.scene.as_deref(), &args.overrides)?;
     let mut walls = Vec::new();
     let mut last = None;
@@ -34,6 +37,79 @@ pub fn bench(args: BenchArgs) -> Result<(), AppError> {
             t.factorisation_s,
             t.solve_s
         );
+    }
+    Ok(())
+}
+
+/// `hysfric bench --ladder`: writes the rung scenes, runs them as one local sweep and writes
+/// the ladder's table and plot (`crate::ladder`).
+fn ladder(args: &BenchArgs) -> Result<(), AppError> {
+    use crate::ladder;
+    let cells = match &args.scene {
+        None => ladder::builtin_cells()
+            .into_iter()
+            .map(|mut c| {
+                c.base.extend(args.overrides.iter().cloned());
+                c
+            })
+            .collect(),
+        Some(path) => vec![ladder::Cell {
+            name: path
+                .file_stem()
+                .map_or("scene".into(), |s| s.to_string_lossy().into_owned()),
+            file: Some(path.clone()),
+            base: args.overrides.clone(),
+        }],
+    };
+    let rungs = ladder::write_rung_scenes(&cells, &args.out)?;
+    let files: Vec<std::path::PathBuf> = rungs.iter().map(|(f, _, _)| f.clone()).collect();
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    crate::progress::set_mode(crate::progress::Mode::Off);
+    let outcome = crate::study::local::sweep_points(&files, &args.out, jobs, &[], false, None)?;
+    let results: Vec<ladder::RungResult> = rungs
+        .iter()
+        .filter_map(|(file, cell, rung)| {
+            let stem = file.file_stem()?.to_string_lossy().into_owned();
+            ladder::read_result(&args.out.join(stem), cell, rung)
+        })
+        .collect();
+    let mut command = String::from("hysfric bench --ladder");
+    if let Some(s) = &args.scene {
+        command.push_str(&format!(" {}", s.display()));
+    }
+    for o in &args.overrides {
+        command.push_str(&format!(" --set '{o}'"));
+    }
+    command.push_str(&format!(" --out {}", args.out.display()));
+    let md = ladder::markdown(&results, &command);
+    crate::output::write_atomic(&args.out.join("ladder.md"), &md)?;
+    crate::output::write_atomic(&args.out.join("ladder.csv"), &ladder::csv(&results))?;
+    crate::output::write_atomic(
+        &args.out.join("ladder.svg"),
+        &crate::plots::render(&ladder::pareto(&results)),
+    )?;
+    print!("{md}");
+    println!(
+        "written   {0}/ladder.md, {0}/ladder.csv, {0}/ladder.svg ({1} of {2} rungs done)",
+        args.out.display(),
+        results.len(),
+        rungs.len()
+    );
+    if outcome.count(crate::study::local::Action::Interrupted) > 0 {
+        return Err(AppError::SweepInterrupted {
+            unfinished: outcome.count(crate::study::local::Action::Interrupted),
+        });
+    }
+    if results.len() < rungs.len() {
+        return Err(AppError::Invalid(format!(
+            "{} of {} rungs failed; see {}/table.md",
+            rungs.len() - results.len(),
+            rungs.len(),
+            args.out.display()
+        )));
     }
     Ok(())
 }

@@ -168,7 +168,7 @@ fn sliding_lines(out: &mut String, sl: &SlidingSummary) {
         sl.steps_per_contact,
         sl.resolving_increment().map_or(String::new(), |ds| format!(
             " — fewer than {}: µ_force may be several % low, set loading.slide_increment_um ≤ {ds:.3}",
-            MIN_STEPS_PER_CONTACT
+            sl.wanted_steps_per_contact
         ))
     );
     material_line(

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{write_atomic, RunResult, RunSummary, MIN_STEPS_PER_CONTACT};
+use super::{write_atomic, RunResult, RunSummary};
 use crate::error::AppError;
 use crate::scene::Scene;
 use postproc::vtk::escape;
@@ -79,7 +79,10 @@ fn sections(s: &RunSummary) -> Vec<(&'static str, Vec<Row>)> {
             r("steady", format!("{} after {:.1} periods", sl.steady, sl.periods)),
             r(
                 "slide steps per contact crossing",
-                format!("{:.1} (at least {MIN_STEPS_PER_CONTACT} wanted)", sl.steps_per_contact),
+                format!(
+                    "{:.1} (at least {} wanted)",
+                    sl.steps_per_contact, sl.wanted_steps_per_contact
+                ),
             ),
             r(
                 "energy balance error",
@@ -208,9 +211,9 @@ pub fn warnings(s: &RunSummary) -> Vec<String> {
         }
         if let Some(ds) = sl.resolving_increment() {
             w.push(format!(
-                "a contact is crossed in {:.1} slide steps, fewer than {MIN_STEPS_PER_CONTACT}: µ_force may be several % \
+                "a contact is crossed in {:.1} slide steps, fewer than {}: µ_force may be several % \
                  low; set loading.slide_increment_um ≤ {ds:.3}",
-                sl.steps_per_contact
+                sl.steps_per_contact, sl.wanted_steps_per_contact
             ));
         }
         if sl.energy_balance_error.abs() > 0.01 {

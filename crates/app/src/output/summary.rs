@@ -96,14 +96,17 @@ pub struct SlidingSummary {
     /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (docs/paper-study.md, "Slide
     /// increment and narrow contacts").
     pub steps_per_contact: f64,
+    /// The steps a crossing the run aims at and warns below: [`MIN_STEPS_PER_CONTACT`], 6
+    /// under `preset: Fast` (`crate::resolution::Targets`).
+    pub wanted_steps_per_contact: f64,
 }
 
 impl SlidingSummary {
-    /// The slide increment (µm) that would cross a contact in [`MIN_STEPS_PER_CONTACT`] steps,
-    /// when this run took fewer; `None` when it took enough.
+    /// The slide increment (µm) that would cross a contact in `wanted_steps_per_contact`
+    /// steps, when this run took fewer; `None` when it took enough.
     pub fn resolving_increment(&self) -> Option<f64> {
-        (self.steps_per_contact < MIN_STEPS_PER_CONTACT)
-            .then(|| self.slide_increment_um * self.steps_per_contact / MIN_STEPS_PER_CONTACT)
+        (self.steps_per_contact < self.wanted_steps_per_contact)
+            .then(|| self.slide_increment_um * self.steps_per_contact / self.wanted_steps_per_contact)
     }
 }
 

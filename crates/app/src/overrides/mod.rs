@@ -84,6 +84,22 @@ impl Document {
         out
     }
 
+    /// Whether the document gives `key.path` (a field of named-field structs from the root
+    /// down, e.g. `numerics.relative_tolerance`).
+    pub fn contains(&self, path: &str) -> bool {
+        let mut node = &self.root;
+        for key in path.split('.') {
+            let Node::Struct(_, fields) = node else {
+                return false;
+            };
+            match fields.iter().find(|(f, _)| f == key) {
+                Some((_, v)) => node = v,
+                None => return false,
+            }
+        }
+        true
+    }
+
     /// Applies `key.path=value`.
     pub fn apply(&mut self, assignment: &str) -> Result<(), String> {
         let (path, value) = assignment
@@ -167,6 +183,19 @@ mod tests {
         let e = Document::parse("Scene(\n  a: 1,\n  b: (c: 2\n)").unwrap_err();
         assert_eq!(e.line, 4);
         assert!(Document::parse("Scene(a: 1) trailing").is_err());
+    }
+
+    #[test]
+    fn contains_finds_given_keys_only() {
+        let mut d = Document::parse(SCENE).unwrap();
+        assert!(d.contains("loading.pressure_mpa"));
+        assert!(d.contains("surface"));
+        assert!(d.contains("surface.wavelength_um"), "a named enum variant's field");
+        assert!(!d.contains("loading.speed_mm_s"));
+        assert!(!d.contains("mesh.contact_size_um"));
+        assert!(!d.contains("t.x"), "Some(3) has no fields");
+        d.apply("mesh.contact_size_um=0.5").unwrap();
+        assert!(d.contains("mesh.contact_size_um"));
     }
 
     /// 20 000 nested brackets give a syntax error at the 65th, not a stack overflow; 64 parse.
