@@ -34,9 +34,10 @@ pub struct CellState {
     pub(crate) history_slot: usize,
     /// History of the committed configuration, `history_slot` values per element.
     pub(crate) history_committed: Vec<f64>,
-    /// History written by the last evaluation (the trial of the current step). At a step
-    /// boundary it equals the committed history and every evaluation rewrites it, so a
-    /// checkpoint leaves it out ([`CellState::restore_trial`] rebuilds it).
+    /// History written by the last evaluation (the trial of the current step). An energy
+    /// evaluation rewrites all of it, and a step is committed only after one; at a step
+    /// boundary it holds the step before's values (the commit swaps the two buffers), which
+    /// nothing reads, so a checkpoint leaves it out ([`CellState::restore_trial`] rebuilds it).
     #[serde(skip)]
     pub(crate) history_trial: Vec<f64>,
 }
@@ -47,9 +48,10 @@ impl CellState {
         self.history_trial.clone_from(&self.history_committed);
     }
 
-    /// Accepts the trial history of the last evaluation as converged.
+    /// Accepts the trial history of the last evaluation as converged: the buffers swap, so a
+    /// step costs no copy of the history (21 MB a step on the default scene).
     pub(crate) fn commit_history(&mut self) {
-        self.history_committed.copy_from_slice(&self.history_trial);
+        std::mem::swap(&mut self.history_committed, &mut self.history_trial);
     }
 }
 
