@@ -9,7 +9,7 @@
 //!
 //! | | no preset | `Accurate` | `Fast` |
 //! |---|---|---|---|
-//! | face elements / slide steps across the narrowest contact | 12 / 12 | 12 / 12 | 6 / 6 |
+//! | face elements / slide steps across the narrowest contact | 12 / 12 | 12 / 12 | 6 / 5 |
 //! | largest face element, µm | 0.25 | 0.25 | 1.0 |
 //! | largest slide increment | λ_min/50 | λ_min/50 | λ_min/25 |
 //! | half-element steps on a contact of < 32 nodes | yes | yes | no |
@@ -65,7 +65,9 @@ pub fn resolution_knobs(preset: Option<Preset>) -> ResolutionKnobs {
         },
         Some(Preset::Fast) => ResolutionKnobs {
             elements_per_contact: 6.0,
-            steps_per_contact: 6.0,
+            // Five, not six: with the 1.1 width margin six would snap a contact of six
+            // elements to half-element steps (B at 25 °C: 2.6× the time for −0.9 % in µ_force).
+            steps_per_contact: 5.0,
             largest_contact_size_um: 1.0,
             steps_per_wavelength: 25.0,
             cogging_cap: false,
@@ -216,9 +218,9 @@ mod tests {
     }
 
     #[test]
-    fn fast_halves_the_targets_and_lifts_the_caps() {
+    fn fast_coarsens_the_targets_and_lifts_the_caps() {
         let t = crate::resolution::Targets::with_preset(Procedure::Transient, Some(Preset::Fast));
-        assert_eq!((t.elements_per_contact, t.steps_per_contact), (6.0, 6.0));
+        assert_eq!((t.elements_per_contact, t.steps_per_contact), (6.0, 5.0));
         assert_eq!((t.largest_contact_size_um, t.steps_per_wavelength), (1.0, 25.0));
         assert!(!t.cogging_cap);
         let a = crate::resolution::Targets::with_preset(Procedure::Transient, Some(Preset::Accurate));
@@ -226,15 +228,17 @@ mod tests {
         let steady = crate::resolution::Targets::with_preset(Procedure::SteadyState, None);
         assert_eq!(steady.elements_per_contact, 24.0);
         // Surface A's 35.7 µm contact: 1 µm elements (35.7/6 capped) and λ/25 = 4 µm steps;
-        // a 6 µm contact on 1 µm elements: 6/(1.1 × 6) = 0.91 µm, snapped down to 0.5 µm
-        // (no half-element cap needed for that).
+        // a 6 µm contact on 1 µm elements: 6/(1.1 × 5) = 1.09 µm, snapped down to one element
+        // (no half-element cap); a 4 µm one: 0.73 µm, snapped down to half an element.
         let surface = default_with(&[]).surface.build().unwrap();
         let ds = crate::resolution::slide_increment_for(surface.as_ref(), 1.0, Some(35.65), t);
         assert_eq!(ds, 4.0);
         let ds = crate::resolution::slide_increment_for(surface.as_ref(), 1.0, Some(6.0), t);
+        assert_eq!(ds, 1.0);
+        let ds = crate::resolution::slide_increment_for(surface.as_ref(), 1.0, Some(4.0), t);
         assert_eq!(ds, 0.5);
         let ds = crate::resolution::slide_increment_for(surface.as_ref(), 1.0, Some(20.0), t);
-        assert_eq!(ds, 3.0, "20/6.6 = 3.03, snapped down to three elements");
+        assert_eq!(ds, 3.0, "20/5.5 = 3.6, snapped down to three elements");
     }
 
     #[test]

@@ -13,7 +13,7 @@
 //!   µ_energy 2.9 % from µ_force with whole-element steps, 1.5 % with half ones;
 //!   `fe_core::procedures::increment::snapped_increment`).
 //!
-//! `preset: Fast` halves the elements and steps across the contact and lifts the caps to
+//! `preset: Fast` puts 6 elements and 5 steps across the contact and lifts the caps to
 //! 1 µm and λ_min/25, without the half-element steps ([`Targets::with_preset`],
 //! `crate::preset`).
 //!
@@ -69,8 +69,8 @@ impl Targets {
         Self::with_preset(procedure, None)
     }
 
-    /// The targets of `procedure` under `preset` (`crate::preset`: `Fast` halves the
-    /// elements and steps across the contact).
+    /// The targets of `procedure` under `preset` (`crate::preset`: `Fast` 6 elements and 5
+    /// steps across the contact).
     pub fn with_preset(procedure: Procedure, preset: Option<crate::preset::Preset>) -> Self {
         let k = crate::preset::resolution_knobs(preset);
         let per_contact = match procedure {

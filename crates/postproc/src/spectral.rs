@@ -112,6 +112,10 @@ impl Default for SpectralSettings {
 const PK_HANDOFF: f64 = 1e-5;
 /// Most Polonsky–Keer iterations before that handover.
 const PK_HANDOFF_ITERATIONS: usize = 400;
+/// The relative tolerance of the active set's solves while the set still changes; once it
+/// holds at this tolerance, one solve to the settings' tolerance and a last check of the set
+/// finish (an inexact active-set method: the intermediate sets are discarded anyway).
+const LOOSE_SET_TOLERANCE: f64 = 1e-6;
 
 /// Most grid points a spectral solve takes: 2²² (65 536 resolve the study's narrowest
 /// contacts; each point costs about 1 kB of FFT buffers and iterates).
@@ -228,8 +232,9 @@ pub fn solve_spectral(
     let mut c = contact.approach;
     let mut linear_iterations = pk_iterations;
     let mut w = vec![0.0; n];
+    let mut tolerance = settings.tolerance.max(LOOSE_SET_TOLERANCE);
     for it in 1..=settings.max_active_set {
-        let its = solve_restricted(&mut op, &s, &active, mean_pressure, settings.tolerance, &mut p, &mut c)?;
+        let its = solve_restricted(&mut op, &s, &active, mean_pressure, tolerance, &mut p, &mut c)?;
         linear_iterations += its;
         // Leave: negative pressure. Join: penetration.
         op.apply(&p, &mut w);
@@ -243,6 +248,10 @@ pub fn solve_spectral(
                 active[j] = true;
                 changed = true;
             }
+        }
+        if !changed && tolerance > settings.tolerance {
+            tolerance = settings.tolerance;
+            continue;
         }
         if !changed {
             let mu = fx_over_fy(&p);

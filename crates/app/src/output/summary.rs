@@ -96,7 +96,7 @@ pub struct SlidingSummary {
     /// Below [`MIN_STEPS_PER_CONTACT`] µ_force is low by several per cent (docs/paper-study.md, "Slide
     /// increment and narrow contacts").
     pub steps_per_contact: f64,
-    /// The steps a crossing the run aims at and warns below: [`MIN_STEPS_PER_CONTACT`], 6
+    /// The steps a crossing the run aims at and warns below: [`MIN_STEPS_PER_CONTACT`], 5
     /// under `preset: Fast` (`crate::resolution::Targets`).
     pub wanted_steps_per_contact: f64,
 }
