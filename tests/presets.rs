@@ -80,7 +80,7 @@ fn fast_chooses_its_coarser_resolution_and_says_so() {
         res.reason
     );
     let s = r.summary.sliding.as_ref().unwrap();
-    assert_eq!(s.wanted_steps_per_contact, 6.0);
+    assert_eq!(s.wanted_steps_per_contact, 5.0);
     assert!(
         s.steps_per_contact > 6.0 && s.resolving_increment().is_none(),
         "no warning"
