@@ -111,7 +111,11 @@ pub fn rungs(h: f64, ds: f64, block_um: f64, period_um: f64) -> Vec<Rung> {
             vec![acc.clone()],
         ),
         rung("fast", "preset Fast".into(), vec!["preset=Fast".into()]),
-        rung("default", "no preset (every Prony term)".into(), vec![]),
+        rung(
+            "default",
+            "no preset (every Prony term)".into(),
+            vec!["preset=None".into(), "numerics.prony_band_margin=0".into()],
+        ),
         rung("h_x2", format!("h = {:.4} µm", 2.0 * h), res(2.0 * h, ds)),
         rung("h_half", format!("h = {:.4} µm", h / 2.0), res(h / 2.0, ds)),
         rung("ds_x2", format!("Δs = {:.4} µm", 2.0 * ds), res(h, 2.0 * ds)),
@@ -426,7 +430,9 @@ mod tests {
             ["mesh.contact_size_um=2.5e-1", "loading.slide_increment_um=4e0"]
         );
         assert_eq!(find("block_2periods")[1], "block.height_um=2e2");
-        assert!(find("default").is_empty());
+        assert_eq!(find("default"), ["preset=None", "numerics.prony_band_margin=0"]);
+        let plain = Scene::default_scene(&find("default")).unwrap();
+        assert_eq!((plain.preset, crate::preset::band_margin(&plain)), (None, None));
         // Every override parses into the default scene.
         for rung in &r {
             Scene::default_scene(&rung.overrides).unwrap();

@@ -12,7 +12,7 @@
 //! list moves its fraction into `e∞ = 1 − Σ e_i`.
 //!
 //! In the frequency domain (Tschoegl 1989) the folded series' `g*(ω)` differs from the full
-//! one by at most `Σ_folded e_i · max(ωτ_i, 1/(ωτ_i))` over the band: [`band_error`].
+//! one by at most `Σ_folded e_i · min(ωτ_i, 1/(ωτ_i))` over the band: [`band_error`].
 
 use crate::error::MaterialError;
 use crate::prony::PronyTerm;
@@ -69,6 +69,7 @@ pub fn fold_to_band(
             spec.clone(),
             BandFold {
                 kept: prony.len(),
+                base_scale: 1.0,
                 ..BandFold::default()
             },
         ));

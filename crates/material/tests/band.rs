@@ -135,7 +135,7 @@ fn the_band_fold_leaves_what_it_must_keep() {
     };
     let (kept, fold) = fold_to_band(&no_relaxed, 25.0, 1e20, 1e30).unwrap();
     assert_eq!(kept, no_relaxed);
-    assert_eq!(fold.kept, 40);
+    assert_eq!((fold.kept, fold.base_scale), (40, 1.0));
     // An elastic law is returned as it is.
     let elastic = MaterialSpec::NeoHooke {
         c10_mpa: 1.0,

@@ -233,7 +233,9 @@ pub fn solve_spectral(
     let mut linear_iterations = pk_iterations;
     let mut w = vec![0.0; n];
     let mut tolerance = settings.tolerance.max(LOOSE_SET_TOLERANCE);
-    for it in 1..=settings.max_active_set {
+    let mut it = 0;
+    while it < settings.max_active_set {
+        it += 1;
         let its = solve_restricted(&mut op, &s, &active, mean_pressure, tolerance, &mut p, &mut c)?;
         linear_iterations += its;
         // Leave: negative pressure. Join: penetration.
@@ -250,7 +252,9 @@ pub fn solve_spectral(
             }
         }
         if !changed && tolerance > settings.tolerance {
+            // The tight solve on the settled set does not count as a set iteration.
             tolerance = settings.tolerance;
+            it -= 1;
             continue;
         }
         if !changed {
