@@ -106,9 +106,11 @@ Open DIR/report.html for the results with plots, DIR/run.pvd in ParaView for the
   hysfric sweep scenes/paper/A_25C_joint40.ron --set procedure=SteadyState --temperatures 150,25,0,-35,-45,-50
 OUT/report.html links every run's report; OUT/mu_temperature.svg plots µ(T) beside the study's Table 3.")]
     Sweep(SweepArgs),
-    /// Time a scene: run it several times and print the median time and its split.
-    #[command(after_help = "Example:
-  hysfric bench --repeat 3 --set mesh.contact_size_um=0.5")]
+    /// Time a scene: run it several times and print the median time and its split; or, with
+    /// --ladder, run the refinement ladder behind the presets' errors and times.
+    #[command(after_help = "Examples:
+  hysfric bench --repeat 3 --set mesh.contact_size_um=0.5
+  hysfric bench --ladder --out out/ladder       # the presets' errors and times (docs/presets.md)")]
     Bench(BenchArgs),
     /// µ(v) or µ(T) of a scene with the steady-state procedure, by continuation.
     ///
