@@ -54,19 +54,14 @@ fn ladder(args: &BenchArgs) -> Result<(), AppError> {
             })
             .collect(),
         Some(path) => vec![ladder::Cell {
-            name: path
-                .file_stem()
-                .map_or("scene".into(), |s| s.to_string_lossy().into_owned()),
+            name: super::stem(Some(path), "scene"),
             file: Some(path.clone()),
             base: args.overrides.clone(),
         }],
     };
     let rungs = ladder::write_rung_scenes(&cells, &args.out)?;
     let files: Vec<std::path::PathBuf> = rungs.iter().map(|(f, _, _)| f.clone()).collect();
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |j| j as usize,
-    );
+    let jobs = super::jobs(args.jobs);
     crate::progress::set_mode(crate::progress::Mode::Off);
     let outcome = crate::study::local::sweep_points(&files, &args.out, jobs, &[], false, None)?;
     let results: Vec<ladder::RungResult> = rungs
@@ -98,11 +93,7 @@ fn ladder(args: &BenchArgs) -> Result<(), AppError> {
         results.len(),
         rungs.len()
     );
-    if outcome.count(crate::study::local::Action::Interrupted) > 0 {
-        return Err(AppError::SweepInterrupted {
-            unfinished: outcome.count(crate::study::local::Action::Interrupted),
-        });
-    }
+    outcome.finished()?;
     if results.len() < rungs.len() {
         return Err(AppError::Invalid(format!(
             "{} of {} rungs failed; see {}/table.md",

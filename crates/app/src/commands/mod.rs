@@ -49,6 +49,14 @@ fn load(scene: Option<&Path>, overrides: &[String]) -> Result<Scene, AppError> {
     }
 }
 
+/// Parallel jobs: `requested`, else the number of cores.
+fn jobs(requested: Option<u64>) -> usize {
+    requested.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    )
+}
+
 /// The file stem of `path` as text, or `fallback`.
 fn stem(path: Option<&Path>, fallback: &str) -> String {
     path.and_then(|p| p.file_stem())

@@ -21,10 +21,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
     if let Some(dir) = &args.slurm {
         return generate(&args, &files, dir);
     }
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |j| j as usize,
-    );
+    let jobs = super::jobs(args.jobs);
     // Scenes run side by side: their bars or lines would interleave unnamed; the sweep logs
     // its tasks instead (-v).
     crate::progress::set_mode(crate::progress::Mode::Off);
@@ -37,11 +34,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), AppError> {
         points(&args),
     )?;
     print!("{}", outcome.collection.table);
-    if outcome.count(Action::Interrupted) > 0 {
-        return Err(AppError::SweepInterrupted {
-            unfinished: outcome.count(Action::Interrupted),
-        });
-    }
+    outcome.finished()?;
     println!(
         "scenes    {} ran, {} already done, {} do not resolve, {} failed before and left so{}",
         outcome.count(Action::Ran),

@@ -77,6 +77,14 @@ impl SweepOutcome {
     pub fn count(&self, action: Action) -> usize {
         self.actions.iter().filter(|a| **a == action).count()
     }
+
+    /// `Err(SweepInterrupted)` when the sweep was interrupted with tasks unfinished.
+    pub fn finished(&self) -> Result<(), AppError> {
+        match self.count(Action::Interrupted) {
+            0 => Ok(()),
+            unfinished => Err(AppError::SweepInterrupted { unfinished }),
+        }
+    }
 }
 
 /// Runs the scenes with `jobs` parallel jobs into `out/<scene stem>/`, each with the
