@@ -24,6 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::AppError;
+use crate::resolution::Targets;
 use crate::scene::Scene;
 
 /// The accuracy a scene aims at.
@@ -40,32 +41,18 @@ pub enum Preset {
 /// Block height of `Fast`, in surface periods (the longest wavelength a periodic surface has).
 pub const FAST_BLOCK_PERIODS: f64 = 2.0;
 
-/// What the automatic resolution aims at, by preset (see the module table).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ResolutionKnobs {
-    /// Face elements across the narrowest contact patch (transient).
-    pub elements_per_contact: f64,
-    /// Slide steps across it.
-    pub steps_per_contact: f64,
-    /// Largest face element, µm (before the λ_min/8 cap).
-    pub largest_contact_size_um: f64,
-    /// The largest slide increment is λ_min over this.
-    pub steps_per_wavelength: f64,
-    /// Half-element steps on a contact of fewer than `crate::resolution::FEW_NODES` nodes.
-    pub cogging_cap: bool,
-}
-
-/// The knobs of `preset` (`None`: no preset).
-pub fn resolution_knobs(preset: Option<Preset>) -> ResolutionKnobs {
+/// What the transient's automatic resolution aims at under `preset` (`None`: no preset; see
+/// the module table).
+pub fn transient_targets(preset: Option<Preset>) -> Targets {
     match preset {
-        None | Some(Preset::Accurate) => ResolutionKnobs {
+        None | Some(Preset::Accurate) => Targets {
             elements_per_contact: 12.0,
             steps_per_contact: crate::output::MIN_STEPS_PER_CONTACT,
             largest_contact_size_um: crate::resolution::DEFAULT_CONTACT_SIZE_UM,
             steps_per_wavelength: 50.0,
             cogging_cap: true,
         },
-        Some(Preset::Fast) => ResolutionKnobs {
+        Some(Preset::Fast) => Targets {
             elements_per_contact: 6.0,
             // Five, not six: with the 1.1 width margin six would snap a contact of six
             // elements to half-element steps (B at 25 °C: 2.6× the time for −0.9 % in µ_force).
@@ -221,13 +208,13 @@ mod tests {
 
     #[test]
     fn fast_coarsens_the_targets_and_lifts_the_caps() {
-        let t = crate::resolution::Targets::with_preset(Procedure::Transient, Some(Preset::Fast));
+        let t = Targets::with_preset(Procedure::Transient, Some(Preset::Fast));
         assert_eq!((t.elements_per_contact, t.steps_per_contact), (6.0, 5.0));
         assert_eq!((t.largest_contact_size_um, t.steps_per_wavelength), (1.0, 25.0));
         assert!(!t.cogging_cap);
-        let a = crate::resolution::Targets::with_preset(Procedure::Transient, Some(Preset::Accurate));
-        assert_eq!(a, crate::resolution::Targets::of(Procedure::Transient));
-        let steady = crate::resolution::Targets::with_preset(Procedure::SteadyState, None);
+        let a = Targets::with_preset(Procedure::Transient, Some(Preset::Accurate));
+        assert_eq!(a, Targets::of(Procedure::Transient));
+        let steady = Targets::with_preset(Procedure::SteadyState, None);
         assert_eq!(steady.elements_per_contact, 24.0);
         // Surface A's 35.7 µm contact: 1 µm elements (35.7/6 capped) and λ/25 = 4 µm steps;
         // a 6 µm contact on 1 µm elements: 6/(1.1 × 5) = 1.09 µm, snapped down to one element

@@ -72,17 +72,13 @@ impl Targets {
     /// The targets of `procedure` under `preset` (`crate::preset`: `Fast` 6 elements and 5
     /// steps across the contact).
     pub fn with_preset(procedure: Procedure, preset: Option<crate::preset::Preset>) -> Self {
-        let k = crate::preset::resolution_knobs(preset);
-        let per_contact = match procedure {
-            Procedure::Transient => k.elements_per_contact,
-            Procedure::SteadyState => 2.0 * k.elements_per_contact,
-        };
-        Self {
-            elements_per_contact: per_contact,
-            steps_per_contact: k.steps_per_contact,
-            largest_contact_size_um: k.largest_contact_size_um,
-            steps_per_wavelength: k.steps_per_wavelength,
-            cogging_cap: k.cogging_cap,
+        let transient = crate::preset::transient_targets(preset);
+        match procedure {
+            Procedure::Transient => transient,
+            Procedure::SteadyState => Self {
+                elements_per_contact: 2.0 * transient.elements_per_contact,
+                ..transient
+            },
         }
     }
 
