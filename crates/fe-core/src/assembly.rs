@@ -4,7 +4,8 @@
 
 use rayon::prelude::*;
 
-use crate::element::{q4_element_with, stress_forces, ElementOutput, Request};
+use crate::assembly_plan::BLOCK;
+use crate::element::{q4_element_with, stress_forces, Request};
 use crate::error::FeError;
 use crate::model::{CellModel, Evaluation};
 use crate::sparse::CscMatrix;
@@ -15,16 +16,20 @@ impl CellModel {
     /// committed history of `state` into `residual` (`tangent`), writing the trial history;
     /// returns the elements' energies and potential. With `per_element`, each element's
     /// dissipation is written there too.
+    ///
+    /// The kernels write their blocks in parallel and every global entry sums its blocks'
+    /// values in element order ([`crate::assembly_plan`]); an element that cannot be evaluated
+    /// is reported by its lowest index, whatever the thread count.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn assemble_elements(
-        &self,
+        &mut self,
         state: &mut CellState,
         dt: f64,
         u: &[f64],
         residual: &mut [f64],
-        mut tangent: Option<&mut CscMatrix>,
+        tangent: Option<&mut CscMatrix>,
         energies: bool,
-        mut per_element: Option<&mut [f64]>,
+        per_element: Option<&mut [f64]>,
     ) -> Result<Evaluation, FeError> {
         let request = Request {
             tangent: tangent.is_some(),
@@ -38,49 +43,91 @@ impl CellModel {
         );
         let hl = self.history_len;
         let (law, vol) = (self.law.as_ref(), self.volumetric);
-        let outputs: Vec<Result<ElementOutput, FeError>> = self
-            .geometry
+        let (plan, scatters) = (&self.plan, &self.element_scatter);
+        let n_elements = self.geometry.len();
+        let (blocks, tied_blocks) = self.blocks.split_at_mut(n_elements * BLOCK);
+        self.element_energies.resize(n_elements, [0.0; 3]);
+        let shapes = &self.geometry;
+        let failure = scatters
             .par_iter()
-            .zip(self.element_scatter.par_iter())
             .zip(state.history_committed.par_chunks_mut(slot))
             .zip(state.history_trial.par_chunks_mut(slot))
+            .zip(blocks.par_chunks_mut(BLOCK))
+            .zip(self.element_energies.par_iter_mut())
             .enumerate()
-            .map(|(e, (((el, sc), h_old), h_new))| {
+            .map(|(e, ((((sc, h_old), h_new), block), energy))| {
+                let el = shapes.of(e);
                 if !energies && hl > 0 {
                     h_old[..hl].chunks_mut(hl / 4).for_each(|h| law.fold_history(dt, h));
                 }
-                let mut ul = [0.0; 8];
-                sc.gather(u, &mut ul);
-                q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], request).map_err(
-                    |(point, source)| FeError::Constitutive {
-                        element: e,
-                        point,
-                        source,
-                    },
-                )
+                let ul = plan.gather_direct(e, u).unwrap_or_else(|| {
+                    let mut ul = [0.0; 8];
+                    sc.gather(u, &mut ul);
+                    ul
+                });
+                match q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], request) {
+                    Ok(out) => {
+                        block[..8].copy_from_slice(out.residual.as_slice());
+                        if request.tangent {
+                            // The element tangent is exactly symmetric (element::finish), so its
+                            // column-major storage reads as the row-major block.
+                            block[8..].copy_from_slice(out.tangent.as_slice());
+                        }
+                        *energy = [out.stored_energy, out.potential, out.dissipation];
+                        None
+                    }
+                    Err((point, source)) => Some((
+                        e,
+                        FeError::Constitutive {
+                            element: e,
+                            point,
+                            source,
+                        },
+                    )),
+                }
             })
-            .collect();
+            .reduce(
+                || None,
+                |a, b| match (a, b) {
+                    (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+                    (a, b) => a.or(b),
+                },
+            );
+        if let Some((_, error)) = failure {
+            return Err(error);
+        }
+        // The tied elements' blocks over their global unknowns.
+        let mut tied_slices = Vec::with_capacity(plan.tied.len());
+        let mut rest = tied_blocks;
+        for &(e, _) in &plan.tied {
+            let ng = scatters[e].globals().len();
+            let (this, tail) = rest.split_at_mut(ng + ng * ng);
+            tied_slices.push((e, this));
+            rest = tail;
+        }
+        let blocks_read: &[f64] = blocks;
+        tied_slices.par_iter_mut().for_each(|(e, out)| {
+            let block = &blocks_read[*e * BLOCK..(*e + 1) * BLOCK];
+            let ng = scatters[*e].globals().len();
+            let (r_out, k_out) = out.split_at_mut(ng);
+            let k = request.tangent.then(|| &block[8..]);
+            scatters[*e].transform(&block[..8], k, r_out, k_out);
+        });
+        plan.sum_into(&self.blocks, residual, tangent);
         let mut eval = Evaluation {
             has_energies: energies || self.history_len == 0,
             ..Evaluation::default()
         };
-        for (e, (out, sc)) in outputs.into_iter().zip(&self.element_scatter).enumerate() {
-            let out = out?;
-            if let Some(d) = per_element.as_deref_mut() {
-                d[e] = out.dissipation;
+        for &[stored, potential, dissipation] in &self.element_energies {
+            eval.stored_energy += stored;
+            eval.potential += potential;
+            eval.potential_scale += potential.abs();
+            eval.dissipation += dissipation;
+        }
+        if let Some(d) = per_element {
+            for (d, energy) in d.iter_mut().zip(&self.element_energies) {
+                *d = energy[2];
             }
-            eval.stored_energy += out.stored_energy;
-            eval.potential += out.potential;
-            eval.potential_scale += out.potential.abs();
-            eval.dissipation += out.dissipation;
-            // The element tangent is exactly symmetric (element::finish), so its column-major
-            // storage reads as the row-major slice `Scatter::add` takes.
-            sc.add(
-                out.residual.as_slice(),
-                Some(out.tangent.as_slice()),
-                residual,
-                tangent.as_deref_mut(),
-            );
         }
         Ok(eval)
     }
@@ -97,14 +144,13 @@ impl CellModel {
     ) {
         let small = self.law.kinematics() == crate::constitutive::Kinematics::Small;
         let forces: Vec<[f64; 8]> = self
-            .geometry
+            .element_scatter
             .par_iter()
-            .zip(self.element_scatter.par_iter())
             .enumerate()
-            .map(|(e, (el, sc))| {
+            .map(|(e, sc)| {
                 let mut ul = [0.0; 8];
                 sc.gather(u, &mut ul);
-                let f = stress_forces(el, &ul, small, |gp| stress(e, gp));
+                let f = stress_forces(self.geometry.of(e), &ul, small, |gp| stress(e, gp));
                 std::array::from_fn(|i| scale * f[i])
             })
             .collect();

@@ -103,19 +103,6 @@ pub fn gauss_point_positions(coords: &[[f64; 2]; 4]) -> [[f64; 2]; 4] {
     })
 }
 
-/// `B` maps nodal displacements to `vec(F − I)` in the order (11, 12, 21, 22).
-fn b_matrix(grad: &[[f64; 2]; 4]) -> SMatrix<f64, 4, 8> {
-    let mut b = SMatrix::<f64, 4, 8>::zeros();
-    for a in 0..4 {
-        for i in 0..2 {
-            for jj in 0..2 {
-                b[(2 * i + jj, 2 * a + i)] = grad[a][jj];
-            }
-        }
-    }
-    b
-}
-
 /// Gradient of the current area `a(x)` of the quad with respect to its nodal coordinates.
 fn area_gradient(x: &[[f64; 2]; 4]) -> SVector<f64, 8> {
     let mut g = SVector::<f64, 8>::zeros();
@@ -127,15 +114,17 @@ fn area_gradient(x: &[[f64; 2]; 4]) -> SVector<f64, 8> {
     g
 }
 
-/// The (constant) Hessian of the quad area: `∂²a/∂x_a∂y_b = ½(δ_{b,a+1} − δ_{b,a−1})`.
-fn area_hessian() -> SMatrix<f64, 8, 8> {
-    let mut h = SMatrix::<f64, 8, 8>::zeros();
+/// Adds `scale ∂²a/∂x²` to `k`: the (constant) Hessian of the quad area,
+/// `∂²a/∂x_a∂y_b = ½(δ_{b,a+1} − δ_{b,a−1})` and its transpose (16 entries).
+fn add_area_hessian(k: &mut SMatrix<f64, 8, 8>, scale: f64) {
+    let half = 0.5 * scale;
     for a in 0..4 {
-        h[(2 * a, 2 * ((a + 1) % 4) + 1)] += 0.5;
-        h[(2 * a, 2 * ((a + 3) % 4) + 1)] -= 0.5;
+        let (x, next, prev) = (2 * a, 2 * ((a + 1) % 4) + 1, 2 * ((a + 3) % 4) + 1);
+        k[(x, next)] += half;
+        k[(next, x)] += half;
+        k[(x, prev)] -= half;
+        k[(prev, x)] -= half;
     }
-    let ht = h.transpose();
-    h + ht
 }
 
 fn shoelace(x: &[[f64; 2]; 4]) -> f64 {
@@ -144,12 +133,16 @@ fn shoelace(x: &[[f64; 2]; 4]) -> f64 {
         .sum()
 }
 
-/// Reference geometry of an element, computed once per mesh: the four `B` matrices and
+/// Reference geometry of an element, computed once per mesh: the shape-function gradients and
 /// `det J0` at the Gauss points, the reference area and its gradient.
+///
+/// The gradients stand for the `B` matrix that maps nodal displacements `(u0, v0, u1, …)` to
+/// `vec(F − I)` in the order (11, 12, 21, 22): `B[2i + J][2a + i] = ∂N_a/∂X_J`, its other
+/// entries zero, which the kernel exploits (a quarter of `Bᵀ A B`'s products).
 #[derive(Debug, Clone, Copy)]
 pub struct ElementGeometry {
-    /// `B` at each Gauss point.
-    pub b: [SMatrix<f64, 4, 8>; 4],
+    /// `∂N_a/∂X_J` at each Gauss point: `grad[gp][a][J]`, 1/µm.
+    pub grad: [[[f64; 2]; 4]; 4],
     /// `det J0` (= Gauss weight × Jacobian; the 2×2 rule has unit weights).
     pub det: [f64; 4],
     /// Reference area V, µm².
@@ -163,19 +156,71 @@ pub struct ElementGeometry {
 impl ElementGeometry {
     /// Geometry of the quad with reference coordinates `coords`.
     pub fn new(coords: &[[f64; 2]; 4]) -> Self {
-        let mut b = [SMatrix::<f64, 4, 8>::zeros(); 4];
+        let mut grad = [[[0.0; 2]; 4]; 4];
         let mut det = [0.0; 4];
         for gp in 0..4 {
-            let (grad, d) = reference_gradients(coords, GAUSS * XI[gp], GAUSS * ETA[gp]);
-            b[gp] = b_matrix(&grad);
-            det[gp] = d;
+            (grad[gp], det[gp]) = reference_gradients(coords, GAUSS * XI[gp], GAUSS * ETA[gp]);
         }
         Self {
-            b,
+            grad,
             det,
             volume: det.iter().sum(),
             area_gradient: area_gradient(coords),
             coords: *coords,
+        }
+    }
+
+    /// `vec(F − I) = B u` (11, 12, 21, 22) at Gauss point `gp` for nodal displacements `u`.
+    #[inline]
+    pub fn displacement_gradient(&self, gp: usize, u: &[f64; 8]) -> [f64; 4] {
+        let g = &self.grad[gp];
+        let mut h = [0.0; 4];
+        for (a, ga) in g.iter().enumerate() {
+            for i in 0..2 {
+                h[2 * i] += u[2 * a + i] * ga[0];
+                h[2 * i + 1] += u[2 * a + i] * ga[1];
+            }
+        }
+        h
+    }
+
+    /// The deformation gradient `F` at Gauss point `gp` for nodal displacements `u`.
+    #[inline]
+    pub fn deformation_gradient(&self, gp: usize, u: &[f64; 8]) -> Matrix2<f64> {
+        let h = self.displacement_gradient(gp, u);
+        Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3])
+    }
+
+    /// Adds `w Bᵀ p` to `r` at Gauss point `gp` (`p` = vec P, 11, 12, 21, 22).
+    #[inline]
+    fn add_forces(&self, gp: usize, w: f64, p: &[f64; 4], r: &mut SVector<f64, 8>) {
+        for (a, ga) in self.grad[gp].iter().enumerate() {
+            for i in 0..2 {
+                r[2 * a + i] += w * (ga[0] * p[2 * i] + ga[1] * p[2 * i + 1]);
+            }
+        }
+    }
+
+    /// Adds `w Bᵀ A B` to `k` at Gauss point `gp`: with `B`'s two nonzeros a row,
+    /// `(A B)[r][2b + j] = Σ_L A[r][2j + L] ∂N_b/∂X_L`, then
+    /// `K[2a + i][c] += Σ_J ∂N_a/∂X_J (A B)[2i + J][c]`.
+    #[inline]
+    fn add_stiffness(&self, gp: usize, w: f64, a: &Matrix4<f64>, k: &mut SMatrix<f64, 8, 8>) {
+        let g = &self.grad[gp];
+        let mut ab = [[0.0; 8]; 4];
+        for (r, row) in ab.iter_mut().enumerate() {
+            for (b, gb) in g.iter().enumerate() {
+                for j in 0..2 {
+                    row[2 * b + j] = w * (a[(r, 2 * j)] * gb[0] + a[(r, 2 * j + 1)] * gb[1]);
+                }
+            }
+        }
+        for c in 0..8 {
+            for (a, ga) in g.iter().enumerate() {
+                for i in 0..2 {
+                    k[(2 * a + i, c)] += ga[0] * ab[2 * i][c] + ga[1] * ab[2 * i + 1][c];
+                }
+            }
         }
     }
 }
@@ -248,7 +293,7 @@ pub fn q4_element_with(
             &history_old[gp * hl..(gp + 1) * hl],
             &mut history_new[gp * hl..(gp + 1) * hl],
         );
-        eval.gauss_point(&mut out, geometry, gp, &uv, ho, hn)?;
+        eval.gauss_point(&mut out, geometry, gp, u, ho, hn)?;
     }
     if volumetric == Volumetric::MeanDilatation {
         eval.mean_dilatation(&mut out, geometry, u, &uv)?;
@@ -277,25 +322,24 @@ impl Evaluation<'_> {
         out: &mut ElementOutput,
         geometry: &ElementGeometry,
         gp: usize,
-        uv: &SVector<f64, 8>,
+        u: &[f64; 8],
         ho: &[f64],
         hn: &mut [f64],
     ) -> Result<(), PointFailure> {
-        let (b, det0) = (&geometry.b[gp], geometry.det[gp]);
-        let h = b * uv;
+        let h = geometry.displacement_gradient(gp, u);
         let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
-        let w = det0; // Gauss weights are 1 for the 2×2 rule.
+        let w = geometry.det[gp]; // Gauss weights are 1 for the 2×2 rule.
         let (mut p, mut a) = self.isochoric_point(out, &f, w, ho, hn).map_err(|e| (gp, e))?;
         if self.volumetric == Volumetric::Full {
-            let (vol, dj, d2j) = self.volumetric_point(&h, &f).map_err(|e| (gp, e))?;
+            let (vol, dj, d2j) = self.volumetric_point(&SVector::from(h), &f).map_err(|e| (gp, e))?;
             out.stored_energy += w * vol.energy;
             out.potential += w * vol.energy;
             p += vol.pressure * dj;
             a += vol.stiffness * dj * dj.transpose() + vol.pressure * d2j;
         }
-        out.residual += w * b.transpose() * p;
+        geometry.add_forces(gp, w, &p.into(), &mut out.residual);
         if self.request.tangent {
-            out.tangent += w * b.transpose() * a * b;
+            geometry.add_stiffness(gp, w, &a, &mut out.tangent);
         }
         Ok(())
     }
@@ -363,8 +407,8 @@ impl Evaluation<'_> {
         out.residual += vol.pressure * grad;
         if self.request.tangent {
             out.tangent += (vol.stiffness / volume) * grad * grad.transpose();
-            if let Some(hs) = hess {
-                out.tangent += vol.pressure * hs;
+            if hess {
+                add_area_hessian(&mut out.tangent, vol.pressure);
             }
         }
         Ok(())
@@ -399,26 +443,27 @@ fn jacobian_and_derivatives(
     }
 }
 
-/// The mean dilatation `θ = a(x)/V`, its gradient `∂a/∂x` (µm) and, at finite strain, the
-/// area Hessian; under small kinematics `θ = 1 + (∂a/∂X · u)/V`.
+/// The mean dilatation `θ = a(x)/V`, its gradient `∂a/∂x` (µm) and whether the (constant)
+/// area Hessian enters ([`add_area_hessian`]: at finite strain); under small kinematics
+/// `θ = 1 + (∂a/∂X · u)/V`.
 #[inline]
 pub(crate) fn dilatation(
     geometry: &ElementGeometry,
     u: &[f64; 8],
     uv: &SVector<f64, 8>,
     small: bool,
-) -> (f64, SVector<f64, 8>, Option<SMatrix<f64, 8, 8>>) {
+) -> (f64, SVector<f64, 8>, bool) {
     let volume = geometry.volume;
     let reference_grad = geometry.area_gradient;
     if small {
-        (1.0 + reference_grad.dot(uv) / volume, reference_grad, None)
+        (1.0 + reference_grad.dot(uv) / volume, reference_grad, false)
     } else {
         let mut x = geometry.coords;
         for (n, xn) in x.iter_mut().enumerate() {
             xn[0] += u[2 * n];
             xn[1] += u[2 * n + 1];
         }
-        (shoelace(&x) / volume, area_gradient(&x), Some(area_hessian()))
+        (shoelace(&x) / volume, area_gradient(&x), true)
     }
 }
 
@@ -444,20 +489,17 @@ pub fn stress_forces(
     small: bool,
     stress: impl Fn(usize) -> [f64; 3],
 ) -> SVector<f64, 8> {
-    let uv = SVector::<f64, 8>::from_column_slice(u);
     let mut forces = SVector::<f64, 8>::zeros();
     for gp in 0..4 {
-        let b = &geometry.b[gp];
         let [s11, s22, s12] = stress(gp);
         let s = Matrix2::new(s11, s12, s12, s22);
         let p = if small {
             s
         } else {
-            let h = b * uv;
-            Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]) * s
+            geometry.deformation_gradient(gp, u) * s
         };
-        let pv = SVector::<f64, 4>::new(p[(0, 0)], p[(0, 1)], p[(1, 0)], p[(1, 1)]);
-        forces += geometry.det[gp] * b.transpose() * pv;
+        let pv = [p[(0, 0)], p[(0, 1)], p[(1, 0)], p[(1, 1)]];
+        geometry.add_forces(gp, geometry.det[gp], &pv, &mut forces);
     }
     forces
 }
@@ -489,10 +531,8 @@ mod tests {
             },
         )
         .unwrap();
-        let uv = SVector::<f64, 8>::from_column_slice(&u);
         let forces = stress_forces(&geometry, &u, false, |gp| {
-            let h = geometry.b[gp] * uv;
-            let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
+            let f = geometry.deformation_gradient(gp, &u);
             let p = law.isochoric(&f, 0.0, &[], &mut []).unwrap().stress;
             let s = f.try_inverse().unwrap() * p;
             [s[(0, 0)], s[(1, 1)], 0.5 * (s[(0, 1)] + s[(1, 0)])]

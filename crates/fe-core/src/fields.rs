@@ -54,14 +54,15 @@ impl CellModel {
         let small = self.law.kinematics() == Kinematics::Small;
         let mut scratch = vec![0.0; hl];
         let mut out = Vec::with_capacity(self.geometry.len());
-        for (e, (geometry, sc)) in self.geometry.iter().zip(&self.element_scatter).enumerate() {
+        for (e, sc) in self.element_scatter.iter().enumerate() {
+            let geometry = self.geometry.of(e);
             let mut ul = [0.0; 8];
             sc.gather(&state.u, &mut ul);
             let uv = SVector::<f64, 8>::from_column_slice(&ul);
             let history = &state.history_committed[e * slot..e * slot + slot];
             let (mut iso, mut vol, mut weight) = (Matrix2::zeros(), 0.0, 0.0);
             for gp in 0..4 {
-                let h = geometry.b[gp] * uv;
+                let h = geometry.displacement_gradient(gp, &ul);
                 let f = Matrix2::new(1.0 + h[0], h[1], h[2], 1.0 + h[3]);
                 let response = self
                     .law

@@ -21,6 +21,7 @@
 //! backend, and only the app's wiring names one.
 
 pub mod assembly;
+mod assembly_plan;
 pub mod constitutive;
 pub mod contact_assembly;
 pub mod contact_geometry;
@@ -39,6 +40,7 @@ pub mod newton;
 pub mod procedures;
 pub mod rough_surface;
 mod scatter;
+pub mod shapes;
 pub mod solvers;
 pub mod sparse;
 pub mod state;

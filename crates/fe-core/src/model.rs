@@ -9,15 +9,17 @@
 
 use std::time::Instant;
 
+use crate::assembly_plan::AssemblyPlan;
 use crate::constitutive::Constitutive;
 use crate::contact_geometry::Placement;
 use crate::contact_law::ContactLaw;
 use crate::dofs::{DofMap, TopCondition};
-use crate::element::{ElementGeometry, Volumetric};
+use crate::element::Volumetric;
 use crate::error::FeError;
 use crate::mesh::CellMesh;
 use crate::rough_surface::RoughSurface;
 use crate::scatter::Scatter;
+use crate::shapes::ElementShapes;
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
 
@@ -79,9 +81,15 @@ pub struct CellModel {
     /// Vertical offset of the surface, µm (the asperity top at y = 0).
     pub(crate) lift: f64,
     pub(crate) volumetric: Volumetric,
-    pub(crate) geometry: Vec<ElementGeometry>,
+    pub(crate) geometry: ElementShapes,
     pub(crate) element_scatter: Vec<Scatter>,
     pub(crate) node_scatter: Vec<Scatter>,
+    /// The element loop's scatter in gather form.
+    pub(crate) plan: AssemblyPlan,
+    /// The element blocks of the last evaluation ([`crate::assembly_plan`]).
+    pub(crate) blocks: Vec<f64>,
+    /// Per element, the stored energy, potential and dissipation of the last evaluation.
+    pub(crate) element_energies: Vec<[f64; 3]>,
     pub(crate) tributary: Vec<f64>,
     pattern: CscMatrix,
     /// History values per element (4 integration points × the law's length).
@@ -146,7 +154,8 @@ impl CellModel {
         element_scatter.iter_mut().for_each(|s| s.locate(&pattern));
         node_scatter.iter_mut().for_each(|s| s.locate(&pattern));
         let tributary = mesh.bottom_tributary_lengths();
-        let geometry = mesh.elements.iter().map(|e| ElementGeometry::new(&e.coords)).collect();
+        let geometry = ElementShapes::new(&mesh.elements);
+        let plan = AssemblyPlan::new(&element_scatter, dofs.n_free, &pattern);
         Ok(Self {
             history_len: 4 * law.history_len(),
             lift: surface.max_height(),
@@ -159,6 +168,9 @@ impl CellModel {
             geometry,
             element_scatter,
             node_scatter,
+            blocks: plan.buffer(),
+            element_energies: Vec::new(),
+            plan,
             tributary,
             pattern,
             element_dissipation: None,

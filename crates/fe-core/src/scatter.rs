@@ -16,6 +16,10 @@ pub(crate) struct Scatter {
     /// Every local value is one global unknown with weight 1 (no ties): `direct[l]` is the
     /// index into `globals` of local `l`, or `None` for a fixed local value.
     direct: Option<Vec<Option<usize>>>,
+    /// `T`'s nonzeros `(index into globals, weight)`, local by local:
+    /// `terms[term_ptr[l]..term_ptr[l + 1]]`.
+    terms: Vec<(usize, f64)>,
+    term_ptr: Vec<usize>,
 }
 
 impl Scatter {
@@ -39,11 +43,25 @@ impl Scatter {
                 _ => None,
             })
             .collect::<Option<Vec<Option<usize>>>>();
+        let mut terms = Vec::new();
+        let mut term_ptr = vec![0];
+        for l in 0..locals.len() {
+            terms.extend(
+                weights[l * ng..(l + 1) * ng]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, w)| **w != 0.0)
+                    .map(|(g, w)| (g, *w)),
+            );
+            term_ptr.push(terms.len());
+        }
         Self {
             globals,
             weights,
             positions: Vec::new(),
             direct,
+            terms,
+            term_ptr,
         }
     }
 
@@ -72,6 +90,47 @@ impl Scatter {
         }
         for (l, o) in out.iter_mut().enumerate() {
             *o = (0..ng).map(|g| self.weights[l * ng + g] * u[self.globals[g]]).sum();
+        }
+    }
+
+    /// The global unknowns of the local values when every one is a single unknown of weight 1
+    /// (`None` for a fixed local value), or `None` when some are tied combinations.
+    pub(crate) fn direct_globals(&self) -> Option<Vec<Option<usize>>> {
+        self.direct
+            .as_ref()
+            .map(|d| d.iter().map(|g| g.map(|g| self.globals[g])).collect())
+    }
+
+    /// The global unknowns touched, ascending.
+    pub(crate) fn globals(&self) -> &[usize] {
+        &self.globals
+    }
+
+    /// `Tᵀ r` into `r_out` (`ng` values) and, given `k`, `Tᵀ k T` into `k_out` (`ng × ng`,
+    /// row-major): the values that [`Scatter::add`] adds on its tied path, from `T`'s nonzeros
+    /// only (a local value is a combination of at most two unknowns).
+    pub(crate) fn transform(&self, r: &[f64], k: Option<&[f64]>, r_out: &mut [f64], k_out: &mut [f64]) {
+        let ng = self.globals.len();
+        let nl = r.len();
+        let terms = |l: usize| &self.terms[self.term_ptr[l]..self.term_ptr[l + 1]];
+        r_out.iter_mut().for_each(|v| *v = 0.0);
+        for (l, rl) in r.iter().enumerate() {
+            for &(g, w) in terms(l) {
+                r_out[g] += w * rl;
+            }
+        }
+        let Some(k) = k else { return };
+        k_out.iter_mut().for_each(|v| *v = 0.0);
+        for l in 0..nl {
+            for &(gi, wi) in terms(l) {
+                let row = &mut k_out[gi * ng..(gi + 1) * ng];
+                for q in 0..nl {
+                    let kw = wi * k[l * nl + q];
+                    for &(gj, wj) in terms(q) {
+                        row[gj] += kw * wj;
+                    }
+                }
+            }
         }
     }
 

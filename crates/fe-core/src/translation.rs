@@ -74,10 +74,18 @@ impl RowTranslation {
             }
             let spacing = self.width / n as f64;
             let uniform = xs.windows(2).all(|w| ((w[1] - w[0]) / spacing - 1.0).abs() < 1e-6);
-            if uniform {
+            let sigma = shift / spacing;
+            let whole = sigma.round();
+            if uniform && (sigma - whole).abs() <= 1e-9 {
+                // A shift by whole spacings: the kernel is a unit impulse (its other samples
+                // are sin(πk) at round-off), so the values move by `whole` nodes, in O(n).
+                let j = (whole as i64).rem_euclid(n as i64) as usize;
+                for (m, &node) in row.iter().enumerate() {
+                    assign(dofs, node, values[(m + n - j) % n], out);
+                }
+            } else if uniform {
                 // v'[m] = Σ_j v[m − j] K(j − σ), σ = shift/spacing, K the periodic
                 // (Dirichlet) interpolation kernel of n samples.
-                let sigma = shift / spacing;
                 kernel.clear();
                 kernel.extend((0..n).map(|j| dirichlet(n, j as f64 - sigma)));
                 for (m, &node) in row.iter().enumerate() {
@@ -216,6 +224,28 @@ mod tests {
                 }
             }
             assert!(worst < 1e-10, "shift {shift}: error {worst:e}");
+        }
+    }
+
+    /// A shift by whole node spacings moves any field's face values by that many nodes,
+    /// exactly (bit for bit), whatever the field.
+    #[test]
+    fn a_whole_spacing_shift_moves_the_face_values_exactly() {
+        let m = CellMesh::build(&MeshSettings::new(10.0, 20.0, 0.25)).unwrap();
+        let d = DofMap::new(&m, TopCondition::SharedVertical).unwrap();
+        let u: Vec<f64> = (0..d.n_free).map(|i| ((i * 7919) % 113) as f64 / 17.0 - 3.0).collect();
+        let t = RowTranslation::new(&m);
+        let mut out = vec![0.0; d.n_free];
+        let shift = 3.0 * 0.25;
+        t.translate(&m, &d, &u, shift, &mut out);
+        let face = &t.rows[0];
+        let n = face.len();
+        assert_eq!(n, 40);
+        for (k, &node) in face.iter().enumerate() {
+            let source = face[(k + n - 3) % n];
+            for c in 0..2 {
+                assert_eq!(d.value(node, c, &out), d.value(source, c, &u), "node {node}");
+            }
         }
     }
 }

@@ -50,9 +50,25 @@ const NS: usize = 4;
 /// Stored for the step work after the branches: Green–Lagrange strain 11, 22, 12 (E33 = 0)
 /// and the base's isochoric energy `W_iso`.
 const NE: usize = 4;
-/// Stored last: the folded decayed branch stress `H = Σ e^{−ξ_i} Q_i` (11, 22, 12, 33) and
-/// the time step it was folded for (−1: none).
+/// The folded decayed branch stress `H = Σ e^{−ξ_i} Q_i` (11, 22, 12, 33) and the time step
+/// it was folded for (−1: none).
 const NF: usize = NS + 1;
+/// A point's history: first what every pass reads (`S_iso`, the strain state, the fold and
+/// its time step: 13 values, two cache lines), then the branch stresses `Q_i`, which only the
+/// step's energy pass reads and writes.
+const STATE_AT: usize = NS;
+/// Offset of the fold `H`.
+const FOLD_AT: usize = NS + NE;
+/// Offset of the fold's time step.
+const FOLD_DT_AT: usize = FOLD_AT + NS;
+/// Offset of the first branch stress.
+const BRANCHES_AT: usize = NS + NE + NF;
+
+/// The values of branch `i` in a point's history.
+#[inline]
+fn branch(i: usize) -> std::ops::Range<usize> {
+    BRANCHES_AT + NS * i..BRANCHES_AT + NS * (i + 1)
+}
 /// The time step of a history without a fold.
 const NO_FOLD: f64 = -1.0;
 
@@ -205,24 +221,22 @@ impl Viscoelastic {
         history_new: &mut [f64],
     ) -> Result<IsochoricResponse, ConstitutiveError> {
         let (base, step) = self.base_step::<ENERGIES>(f, history_old)?;
-        let n = self.prony.len();
-        let fold_at = NS * (1 + n) + NE;
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         let sums = match prepared {
-            Some(p) if !ENERGIES && history_old[fold_at + NS] == dt => folded_sums(
+            Some(p) if !ENERGIES && history_old[FOLD_DT_AT] == dt => folded_sums(
                 self.prony.relaxed_fraction(),
                 p.g_alg,
-                &history_old[fold_at..fold_at + NS],
+                &history_old[FOLD_AT..FOLD_DT_AT],
                 &step,
             ),
             _ => {
                 let (sums, fold) = self.update_branches::<ENERGIES>(dt, history_old, history_new, &base, &step);
-                history_new[fold_at..fold_at + NS].copy_from_slice(&fold);
-                history_new[fold_at + NS] = dt;
+                history_new[FOLD_AT..FOLD_DT_AT].copy_from_slice(&fold);
+                history_new[FOLD_DT_AT] = dt;
                 sums
             }
         };
-        history_new[NS * (1 + n)..fold_at].copy_from_slice(&step.state_new);
+        history_new[STATE_AT..FOLD_AT].copy_from_slice(&step.state_new);
         history_new[..NS].copy_from_slice(&step.s_new);
         algorithmic_response(f, &base, &step, &sums)
     }
@@ -245,7 +259,6 @@ impl Viscoelastic {
         let s_old = &history_old[..NS];
         let ds: [f64; NS] = std::array::from_fn(|k| s_new[k] - s_old[k]);
         let g0 = 2.0 * (self.base.c10 + self.base.c01);
-        let n = self.prony.len();
         let c = f.transpose() * f;
         // E11, E22, E12 and W_iso now and at the last step.
         let state_new = [
@@ -254,7 +267,7 @@ impl Viscoelastic {
             0.5 * c[(0, 1)],
             base.stored_energy,
         ];
-        let state_old = &history_old[NS * (1 + n)..NS * (1 + n) + NE];
+        let state_old = &history_old[STATE_AT..FOLD_AT];
         let de: [f64; 3] = std::array::from_fn(|k| state_new[k] - state_old[k]);
         // ∫ (S_iso − S_iso,old) : dE over the step, exact on any path (S_iso = ∂W_iso/∂E), and
         // the measure scales; only the energy pass needs them.
@@ -303,11 +316,11 @@ impl Viscoelastic {
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
             let e = term.fraction;
-            let q_old = &history_old[NS * (i + 1)..NS * (i + 2)];
+            let q_old = &history_old[branch(i)];
             let bf = factors_of(prepared, i, dt, tau);
             let (decay, gam) = (bf.decay, bf.gamma);
             let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * step.ds[k]);
-            history_new[NS * (i + 1)..NS * (i + 2)].copy_from_slice(&q_new);
+            history_new[branch(i)].copy_from_slice(&q_new);
             for ((t, h), q) in sums.total.iter_mut().zip(fold.iter_mut()).zip(&q_new) {
                 *t += q;
                 *h += decay * q;
@@ -373,10 +386,10 @@ struct BranchSums {
 /// update's path, less the change of the stored energy (see the module doc).
 #[inline]
 fn branch_energies(step: &BaseStep, e: f64, bf: &BranchFactors, q_old: &[f64], q_new: &[f64; NS]) -> (f64, f64) {
-    let gi = e * step.g0;
+    let quarter_compliance = 0.25 / (e * step.g0);
     let (w_old, w_new) = (
-        step.kappa_old * dev_norm2(q_old) / (4.0 * gi),
-        step.kappa_new * dev_norm2(q_new) / (4.0 * gi),
+        step.kappa_old * dev_norm2(q_old) * quarter_compliance,
+        step.kappa_new * dev_norm2(q_new) * quarter_compliance,
     );
     let step_work = bf.gamma * work(q_old, &step.de) + 2.0 * e * bf.ramp * step.base_work;
     (w_new, step_work - (w_new - w_old))
@@ -449,14 +462,12 @@ impl Constitutive for Viscoelastic {
     }
 
     fn history_len(&self) -> usize {
-        NS * (1 + self.prony.len()) + NE + NF
+        BRANCHES_AT + NS * self.prony.len()
     }
 
     fn init_history(&self, history: &mut [f64]) {
         history.iter_mut().for_each(|h| *h = 0.0);
-        if let Some(dt) = history.last_mut() {
-            *dt = NO_FOLD;
-        }
+        history[FOLD_DT_AT] = NO_FOLD;
     }
 
     fn isochoric(
@@ -494,20 +505,18 @@ impl Constitutive for Viscoelastic {
     }
 
     fn fold_history(&self, dt: f64, history: &mut [f64]) {
-        let n = self.prony.len();
-        let fold_at = NS * (1 + n) + NE;
-        if history[fold_at + NS] == dt {
+        if history[FOLD_DT_AT] == dt {
             return;
         }
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
         let mut fold = [0.0; NS];
         for (i, &tau) in self.times.iter().enumerate() {
             let decay = factors_of(prepared, i, dt, tau).decay;
-            let q = &history[NS * (i + 1)..NS * (i + 2)];
+            let q = &history[branch(i)];
             fold.iter_mut().zip(q).for_each(|(h, q)| *h += decay * q);
         }
-        history[fold_at..fold_at + NS].copy_from_slice(&fold);
-        history[fold_at + NS] = dt;
+        history[FOLD_AT..FOLD_DT_AT].copy_from_slice(&fold);
+        history[FOLD_DT_AT] = dt;
     }
 
     fn instantaneous(&self, f: &Matrix2<f64>) -> Result<IsochoricResponse, ConstitutiveError> {

@@ -80,10 +80,10 @@ impl LinearSolver for FaerLdlt {
             Default::default(),
         )
         .map_err(|e| Self::error(format!("{e:?}")))?;
-        self.factorised = self.l_values.iter().all(|v| v.is_finite());
-        if !self.factorised {
-            return Err(Self::error("factor has non-finite entries (singular matrix)"));
-        }
+        // A singular matrix leaves non-finite entries in the factor; they reach every solve,
+        // whose result is checked, so the factor itself is not scanned (that scan took a
+        // sixth of a factorisation's time on the default scene).
+        self.factorised = true;
         Ok(())
     }
 

@@ -96,6 +96,10 @@ mod tests {
         let mut s = FaerLdlt::default();
         let mut x = vec![0.0; 3];
         assert!(s.solve(&[1.0, 2.0, 3.0], &mut x).is_err());
+        // A singular matrix is an error at the factorisation or, at the latest, at the solve.
+        let mut singular = laplacian(3, 0.0);
+        singular.values.iter_mut().for_each(|v| *v = 0.0);
+        assert!(s.factorize(&singular).is_err() || s.solve(&[1.0, 2.0, 3.0], &mut x).is_err());
         let mut p = SprsPcg::new(1e-14, 2);
         let a = laplacian(100, 0.0);
         p.factorize(&a).unwrap();

@@ -195,7 +195,7 @@ impl<'m> SteadyCell<'m> {
         let inner = std::mem::replace(&mut model.law, Box::new(law::Placeholder));
         model.law = Box::new(SteadyLaw::new(inner, initial_factor));
         model.history_len = 4 * law::slot::LEN;
-        let rows = rows::gauss_rows(&model.mesh, |e, gp| model.geometry[e].det[gp])?;
+        let rows = rows::gauss_rows(&model.mesh, |e, gp| model.geometry.of(e).det[gp])?;
         let lengths: Vec<f64> = branches.times_s.iter().map(|t| speed_um_s * t).collect();
         let memory = Memory::new(rows, &branches.fractions, &lengths);
         Ok(Self {
