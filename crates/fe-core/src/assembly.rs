@@ -99,8 +99,11 @@ impl CellModel {
         // The tied elements' blocks over their global unknowns.
         let mut tied_slices = Vec::with_capacity(plan.tied.len());
         let mut rest = tied_blocks;
-        for &(e, _) in &plan.tied {
+        let mut offset = n_elements * BLOCK;
+        for &(e, at) in &plan.tied {
             let ng = scatters[e].globals().len();
+            debug_assert_eq!(at, offset, "the plan's tied blocks follow each other");
+            offset += ng + ng * ng;
             let (this, tail) = rest.split_at_mut(ng + ng * ng);
             tied_slices.push((e, this));
             rest = tail;

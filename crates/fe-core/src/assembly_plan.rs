@@ -72,7 +72,11 @@ impl AssemblyPlan {
         let mut offset = scatters.len() * BLOCK;
         let mut residual = Vec::new();
         let mut values = Vec::new();
-        let position = |r: usize, c: usize| pattern.position(r, c).unwrap_or(0);
+        let position = |r: usize, c: usize| {
+            pattern
+                .position(r, c)
+                .expect("the model's pattern holds every pair of an element's unknowns")
+        };
         for (e, sc) in scatters.iter().enumerate() {
             let base = e * BLOCK;
             if let Some(direct) = sc.direct_globals() {
@@ -153,6 +157,7 @@ impl AssemblyPlan {
     pub(crate) fn sum_into(&self, buffer: &[f64], residual: &mut [f64], matrix: Option<&mut CscMatrix>) {
         sum_entries(&self.residual_ptr, &self.residual_sources, buffer, residual);
         if let Some(m) = matrix {
+            debug_assert_eq!(m.values.len() + 1, self.value_ptr.len(), "a matrix of another pattern");
             sum_entries(&self.value_ptr, &self.value_sources, buffer, &mut m.values);
         }
     }
@@ -175,43 +180,23 @@ fn sum_entries(ptr: &[usize], sources: &[u32], buffer: &[f64], target: &mut [f64
 mod tests {
     use super::*;
 
-    /// The gather form sums what the serial scatter adds, for direct elements bit for bit, for
-    /// tied ones (a hanging node tied to two unknowns, a fixed value) to round-off.
-    #[test]
-    fn the_gather_form_is_the_serial_scatter() {
-        let c = |v: &[(usize, f64)]| v.to_vec();
-        let locals_a = [
-            c(&[(0, 1.0)]),
-            c(&[(1, 1.0)]),
-            c(&[(2, 1.0)]),
-            c(&[(3, 1.0)]),
-            c(&[(4, 1.0)]),
-            c(&[]),
-            c(&[(5, 1.0)]),
-            c(&[(5, 1.0)]),
-        ];
-        let locals_b = [
-            c(&[(2, 1.0)]),
-            c(&[(3, 1.0)]),
-            c(&[(6, 0.5), (2, 0.5)]),
-            c(&[(7, 0.3), (3, 0.7)]),
-            c(&[(6, 1.0)]),
-            c(&[(7, 1.0)]),
-            c(&[(4, 1.0)]),
-            c(&[(5, 1.0)]),
-        ];
-        let mut scatters: Vec<Scatter> = [&locals_a, &locals_b]
+    type Locals = Vec<Vec<(usize, f64)>>;
+
+    /// The serial scatter's and the gather form's residual and matrix values for elements with
+    /// the given local-to-global combinations (`n` unknowns), and the plan.
+    fn both(elements: &[Locals], n: usize) -> ((Vec<f64>, Vec<f64>), (Vec<f64>, Vec<f64>), AssemblyPlan) {
+        let mut scatters: Vec<Scatter> = elements
             .iter()
             .map(|l| Scatter::new(&l.iter().collect::<Vec<_>>()))
             .collect();
-        let n = 8;
         let mut pairs: Vec<(usize, usize)> = scatters.iter().flat_map(|s| s.pairs()).collect();
         pairs.extend((0..n).map(|i| (i, i)));
         let pattern = CscMatrix::from_pattern(n, &pairs);
         scatters.iter_mut().for_each(|s| s.locate(&pattern));
         let plan = AssemblyPlan::new(&scatters, n, &pattern);
-        assert_eq!(plan.tied.len(), 1);
-        let value = |e: usize, i: usize| ((e * 131 + i * 17) % 23) as f64 / 7.0 - 1.3;
+        // Values with many significant bits, so that another summation order shows.
+        let value =
+            |e: usize, i: usize| (((e * 131 + i * 17) % 23) as f64 / 7.0 - 1.3) * (1.0 + 0.1 * (i as f64).sqrt());
         let mut buffer = plan.buffer();
         let (mut serial_r, mut serial_k) = (vec![0.0; n], pattern.clone());
         for (e, sc) in scatters.iter().enumerate() {
@@ -228,19 +213,71 @@ mod tests {
         }
         let (mut r, mut k) = (vec![0.0; n], pattern.clone());
         plan.sum_into(&buffer, &mut r, Some(&mut k));
+        ((serial_r, serial_k.values), (r, k.values), plan)
+    }
+
+    /// One quad's locals from its four nodes' (u, v) unknowns (`None`: fixed).
+    fn quad(nodes: [[Option<usize>; 2]; 4]) -> Locals {
+        nodes
+            .iter()
+            .flat_map(|n| n.iter().map(|d| d.map_or_else(Vec::new, |d| vec![(d, 1.0)])))
+            .collect()
+    }
+
+    /// Three quads in a strip sharing edges, with a fixed value and the shared top unknown
+    /// twice in one element: the gather form sums in the serial scatter's order, bit for bit.
+    #[test]
+    fn the_gather_form_is_the_serial_scatter_bit_for_bit() {
+        let node = |i: usize| [Some(2 * i), Some(2 * i + 1)];
+        let top = |i: usize| [Some(2 * i), Some(16)];
+        let elements = [
+            quad([node(0), node(1), top(5), top(4)]),
+            quad([node(1), node(2), top(6), top(5)]),
+            quad([[None, Some(5)], node(3), top(7), top(6)]),
+        ];
+        let ((serial_r, serial_k), (r, k), plan) = both(&elements, 17);
+        assert!(plan.tied.is_empty());
+        assert_eq!(r, serial_r);
+        assert_eq!(k, serial_k);
+        assert!(k.iter().filter(|v| **v != 0.0).count() > 100);
+        let u: Vec<f64> = (0..17).map(|i| i as f64).collect();
+        assert_eq!(
+            plan.gather_direct(2, &u),
+            Some([0.0, 5.0, 6.0, 7.0, 14.0, 16.0, 12.0, 16.0])
+        );
+    }
+
+    /// With a hanging node tied to two unknowns the tied element's transform sums in its own
+    /// order: the same values to round-off.
+    #[test]
+    fn the_gather_form_of_a_tied_element_is_the_serial_scatter() {
+        let c = |v: &[(usize, f64)]| v.to_vec();
+        let direct = vec![
+            c(&[(0, 1.0)]),
+            c(&[(1, 1.0)]),
+            c(&[(2, 1.0)]),
+            c(&[(3, 1.0)]),
+            c(&[(4, 1.0)]),
+            c(&[]),
+            c(&[(5, 1.0)]),
+            c(&[(5, 1.0)]),
+        ];
+        let tied = vec![
+            c(&[(2, 1.0)]),
+            c(&[(3, 1.0)]),
+            c(&[(6, 0.5), (2, 0.5)]),
+            c(&[(7, 0.3), (3, 0.7)]),
+            c(&[(6, 1.0)]),
+            c(&[(7, 1.0)]),
+            c(&[(4, 1.0)]),
+            c(&[(5, 1.0)]),
+        ];
+        let ((serial_r, serial_k), (r, k), plan) = both(&[direct, tied], 8);
+        assert_eq!(plan.tied.len(), 1);
         let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14 * (1.0 + y.abs()));
         assert!(close(&r, &serial_r), "{r:?} against {serial_r:?}");
-        assert!(close(&k.values, &serial_k.values));
-        // The direct element alone is bit-identical: its entries that no tied unknown touches.
-        for (i, v) in r.iter().enumerate().take(2) {
-            assert_eq!(*v, serial_r[i]);
-        }
-        assert!(serial_k.values.iter().filter(|v| **v != 0.0).count() > 40);
+        assert!(close(&k, &serial_k));
+        assert!(serial_k.iter().filter(|v| **v != 0.0).count() > 40);
         assert_eq!(plan.gather_direct(1, &[0.0; 8]), None);
-        let u: Vec<f64> = (0..n).map(|i| i as f64).collect();
-        assert_eq!(
-            plan.gather_direct(0, &u),
-            Some([0.0, 1.0, 2.0, 3.0, 4.0, 0.0, 5.0, 5.0])
-        );
     }
 }

@@ -138,7 +138,7 @@ fn shoelace(x: &[[f64; 2]; 4]) -> f64 {
 ///
 /// The gradients stand for the `B` matrix that maps nodal displacements `(u0, v0, u1, …)` to
 /// `vec(F − I)` in the order (11, 12, 21, 22): `B[2i + J][2a + i] = ∂N_a/∂X_J`, its other
-/// entries zero, which the kernel exploits (a quarter of `Bᵀ A B`'s products).
+/// entries zero: two nonzeros a column, which the kernel exploits (half of `Bᵀ A B`'s products).
 #[derive(Debug, Clone, Copy)]
 pub struct ElementGeometry {
     /// `∂N_a/∂X_J` at each Gauss point: `grad[gp][a][J]`, 1/µm.
@@ -149,7 +149,9 @@ pub struct ElementGeometry {
     pub volume: f64,
     /// `∂a/∂x` at the reference configuration.
     pub area_gradient: SVector<f64, 8>,
-    /// Reference coordinates.
+    /// Reference coordinates of the corners, µm (relative to the first corner for a geometry
+    /// shared by the elements of one shape, [`crate::shapes`]: everything computed from them
+    /// is translation-invariant).
     pub coords: [[f64; 2]; 4],
 }
 
@@ -201,7 +203,7 @@ impl ElementGeometry {
         }
     }
 
-    /// Adds `w Bᵀ A B` to `k` at Gauss point `gp`: with `B`'s two nonzeros a row,
+    /// Adds `w Bᵀ A B` to `k` at Gauss point `gp`: with `B`'s two nonzeros a column,
     /// `(A B)[r][2b + j] = Σ_L A[r][2j + L] ∂N_b/∂X_L`, then
     /// `K[2a + i][c] += Σ_J ∂N_a/∂X_J (A B)[2i + J][c]`.
     #[inline]

@@ -108,7 +108,7 @@ impl Scatter {
 
     /// `Tᵀ r` into `r_out` (`ng` values) and, given `k`, `Tᵀ k T` into `k_out` (`ng × ng`,
     /// row-major): the values that [`Scatter::add`] adds on its tied path, from `T`'s nonzeros
-    /// only (a local value is a combination of at most two unknowns).
+    /// only (a hanging node's value is a combination of two unknowns).
     pub(crate) fn transform(&self, r: &[f64], k: Option<&[f64]>, r_out: &mut [f64], k_out: &mut [f64]) {
         let ng = self.globals.len();
         let nl = r.len();

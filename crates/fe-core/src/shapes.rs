@@ -5,8 +5,9 @@
 //! one [`ElementGeometry`] per shape (424 bytes each) the geometry the element loop reads stays
 //! in cache instead of streaming 1.6 MB a pass on the default scene. Shapes are told apart by
 //! the exact bits of their corner coordinates relative to the first corner (a geometry is
-//! translation-invariant: gradients, `det J0`, areas), so two elements share one only when it
-//! is theirs to the last bit.
+//! translation-invariant: gradients, `det J0`, areas), so two elements share one only when
+//! their relative corners are equal bit for bit; the shared geometry is then each element's
+//! own to round-off (the relative corners are rounded differences).
 
 use std::collections::HashMap;
 

@@ -47,15 +47,15 @@ use crate::volumetric;
 
 /// Components stored per stress: 11, 22, 12, 33.
 const NS: usize = 4;
-/// Stored for the step work after the branches: Green–Lagrange strain 11, 22, 12 (E33 = 0)
-/// and the base's isochoric energy `W_iso`.
+/// Stored for the step work: Green–Lagrange strain 11, 22, 12 (E33 = 0) and the base's
+/// isochoric energy `W_iso`.
 const NE: usize = 4;
 /// The folded decayed branch stress `H = Σ e^{−ξ_i} Q_i` (11, 22, 12, 33) and the time step
 /// it was folded for (−1: none).
 const NF: usize = NS + 1;
 /// A point's history: first what every pass reads (`S_iso`, the strain state, the fold and
-/// its time step: 13 values, two cache lines), then the branch stresses `Q_i`, which only the
-/// step's energy pass reads and writes.
+/// its time step: 13 values, two or three cache lines), then the branch stresses `Q_i`, which
+/// a stress-only pass reads only when its time step has no fold (module doc).
 const STATE_AT: usize = NS;
 /// Offset of the fold `H`.
 const FOLD_AT: usize = NS + NE;

@@ -70,6 +70,8 @@ impl LinearSolver for FaerLdlt {
             return Err(Self::error("matrix has non-finite entries"));
         }
         let mat = SparseColMatRef::new(sym_a, &a.values);
+        // A failed numeric factorisation leaves a partly overwritten factor: no solve from it.
+        self.factorised = false;
         sym.factorize_numeric_ldlt(
             &mut self.l_values,
             mat,
