@@ -181,10 +181,12 @@ mod tests {
     use super::*;
 
     type Locals = Vec<Vec<(usize, f64)>>;
+    /// Residual and matrix values.
+    type Sums = (Vec<f64>, Vec<f64>);
 
     /// The serial scatter's and the gather form's residual and matrix values for elements with
     /// the given local-to-global combinations (`n` unknowns), and the plan.
-    fn both(elements: &[Locals], n: usize) -> ((Vec<f64>, Vec<f64>), (Vec<f64>, Vec<f64>), AssemblyPlan) {
+    fn both(elements: &[Locals], n: usize) -> (Sums, Sums, AssemblyPlan) {
         let mut scatters: Vec<Scatter> = elements
             .iter()
             .map(|l| Scatter::new(&l.iter().collect::<Vec<_>>()))
