@@ -4,13 +4,16 @@
 
 use crate::sparse::CscMatrix;
 
+/// Most local values of a scatter: a quad's 8.
+const MAX_LOCALS: usize = 8;
+/// Most global unknowns of a scatter: each of 8 local values tied to at most two.
+const MAX_GLOBALS: usize = 16;
+
 /// How local degrees of freedom scatter into the global system.
 #[derive(Debug, Clone)]
 pub(crate) struct Scatter {
     /// Global unknowns touched.
     globals: Vec<usize>,
-    /// `T[local][g]` (row-major, `n_local × globals.len()`).
-    weights: Vec<f64>,
     /// Position in the CSC values of (globals[i], globals[j]), row-major.
     positions: Vec<usize>,
     /// Every local value is one global unknown with weight 1 (no ties): `direct[l]` is the
@@ -28,13 +31,11 @@ impl Scatter {
         globals.sort_unstable();
         globals.dedup();
         let ng = globals.len();
-        let mut weights = vec![0.0; locals.len() * ng];
-        for (l, comb) in locals.iter().enumerate() {
-            for &(d, w) in comb.iter() {
-                let g = globals.binary_search(&d).unwrap_or(0);
-                weights[l * ng + g] += w;
-            }
-        }
+        assert!(
+            locals.len() <= MAX_LOCALS && ng <= MAX_GLOBALS,
+            "a scatter of {} local values over {ng} unknowns",
+            locals.len()
+        );
         let direct = locals
             .iter()
             .map(|c| match c.as_slice() {
@@ -43,11 +44,16 @@ impl Scatter {
                 _ => None,
             })
             .collect::<Option<Vec<Option<usize>>>>();
+        // T's nonzeros, a row of T at a time (repeated unknowns of one combination merged).
         let mut terms = Vec::new();
         let mut term_ptr = vec![0];
-        for l in 0..locals.len() {
+        for comb in locals {
+            let mut row = [0.0; MAX_GLOBALS];
+            for &(d, w) in comb.iter() {
+                row[globals.binary_search(&d).unwrap_or(0)] += w;
+            }
             terms.extend(
-                weights[l * ng..(l + 1) * ng]
+                row[..ng]
                     .iter()
                     .enumerate()
                     .filter(|(_, w)| **w != 0.0)
@@ -57,7 +63,6 @@ impl Scatter {
         }
         Self {
             globals,
-            weights,
             positions: Vec::new(),
             direct,
             terms,
@@ -79,9 +84,13 @@ impl Scatter {
             .collect();
     }
 
+    /// `T`'s nonzeros in row `l`: `(index into globals, weight)`.
+    fn terms(&self, l: usize) -> &[(usize, f64)] {
+        &self.terms[self.term_ptr[l]..self.term_ptr[l + 1]]
+    }
+
     /// Local values `x_l = Σ_g T[l][g] u[g]`.
     pub(crate) fn gather(&self, u: &[f64], out: &mut [f64]) {
-        let ng = self.globals.len();
         if let Some(direct) = &self.direct {
             for (o, g) in out.iter_mut().zip(direct) {
                 *o = g.map_or(0.0, |g| u[self.globals[g]]);
@@ -89,7 +98,7 @@ impl Scatter {
             return;
         }
         for (l, o) in out.iter_mut().enumerate() {
-            *o = (0..ng).map(|g| self.weights[l * ng + g] * u[self.globals[g]]).sum();
+            *o = self.terms(l).iter().map(|&(g, w)| w * u[self.globals[g]]).sum();
         }
     }
 
@@ -112,21 +121,20 @@ impl Scatter {
     pub(crate) fn transform(&self, r: &[f64], k: Option<&[f64]>, r_out: &mut [f64], k_out: &mut [f64]) {
         let ng = self.globals.len();
         let nl = r.len();
-        let terms = |l: usize| &self.terms[self.term_ptr[l]..self.term_ptr[l + 1]];
         r_out.iter_mut().for_each(|v| *v = 0.0);
         for (l, rl) in r.iter().enumerate() {
-            for &(g, w) in terms(l) {
+            for &(g, w) in self.terms(l) {
                 r_out[g] += w * rl;
             }
         }
         let Some(k) = k else { return };
         k_out.iter_mut().for_each(|v| *v = 0.0);
         for l in 0..nl {
-            for &(gi, wi) in terms(l) {
+            for &(gi, wi) in self.terms(l) {
                 let row = &mut k_out[gi * ng..(gi + 1) * ng];
                 for q in 0..nl {
                     let kw = wi * k[l * nl + q];
-                    for &(gj, wj) in terms(q) {
+                    for &(gj, wj) in self.terms(q) {
                         row[gj] += kw * wj;
                     }
                 }
@@ -156,23 +164,69 @@ impl Scatter {
             }
             return;
         }
-        for g in 0..ng {
-            residual[self.globals[g]] += (0..nl).map(|l| self.weights[l * ng + g] * r[l]).sum::<f64>();
+        let (mut r_out, mut k_out) = ([0.0; MAX_GLOBALS], [0.0; MAX_GLOBALS * MAX_GLOBALS]);
+        self.transform(r, k, &mut r_out[..ng], &mut k_out[..ng * ng]);
+        for (g, v) in r_out[..ng].iter().enumerate() {
+            residual[self.globals[g]] += v;
         }
-        if let (Some(k), Some(m)) = (k, matrix) {
-            // kt = k T (nl × ng), then Tᵀ kt.
-            let mut kt = [0.0; 8 * 16];
-            for l in 0..nl {
-                for g in 0..ng {
-                    kt[l * ng + g] = (0..nl).map(|q| k[l * nl + q] * self.weights[q * ng + g]).sum();
-                }
+        if let (Some(_), Some(m)) = (k, matrix) {
+            for (p, v) in self.positions.iter().zip(&k_out[..ng * ng]) {
+                m.values[*p] += v;
             }
-            for gi in 0..ng {
-                for gj in 0..ng {
-                    let v: f64 = (0..nl).map(|l| self.weights[l * ng + gi] * kt[l * ng + gj]).sum();
-                    m.values[self.positions[gi * ng + gj]] += v;
-                }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Tᵀ r` and `Tᵀ k T` on `T`'s nonzeros are the dense products with `T` written out, and
+    /// `gather` is `T u`.
+    #[test]
+    fn the_tie_transform_is_the_dense_product() {
+        let c = |v: &[(usize, f64)]| v.to_vec();
+        let locals = [
+            c(&[(3, 1.0)]),
+            c(&[(9, 1.0)]),
+            c(&[(5, 0.5), (3, 0.5)]),
+            c(&[(7, 0.3), (9, 0.7)]),
+            c(&[(5, 1.0)]),
+            c(&[]),
+            c(&[(1, 1.0)]),
+            c(&[(1, 1.0)]),
+        ];
+        let sc = Scatter::new(&locals.iter().collect::<Vec<_>>());
+        let globals = sc.globals().to_vec();
+        assert_eq!(globals, vec![1, 3, 5, 7, 9]);
+        let ng = globals.len();
+        let mut t = vec![[0.0; 5]; 8];
+        for (l, comb) in locals.iter().enumerate() {
+            for &(d, w) in comb {
+                t[l][globals.iter().position(|&g| g == d).unwrap()] += w;
             }
+        }
+        let r: Vec<f64> = (0..8).map(|i| (i as f64 * 0.37).sin()).collect();
+        let k: Vec<f64> = (0..64).map(|i| (i as f64 * 0.11).cos()).collect();
+        let (mut r_out, mut k_out) = (vec![0.0; ng], vec![0.0; ng * ng]);
+        sc.transform(&r, Some(&k), &mut r_out, &mut k_out);
+        for g in 0..ng {
+            let want: f64 = (0..8).map(|l| t[l][g] * r[l]).sum();
+            assert!((r_out[g] - want).abs() < 1e-14, "r[{g}]");
+            for h in 0..ng {
+                let want: f64 = (0..8)
+                    .flat_map(|l| (0..8).map(move |q| (l, q)))
+                    .map(|(l, q)| t[l][g] * k[l * 8 + q] * t[q][h])
+                    .sum();
+                assert!((k_out[g * ng + h] - want).abs() < 1e-13, "K[{g}][{h}]");
+            }
+        }
+        let u: Vec<f64> = (0..10).map(|i| i as f64 * 1.5 - 2.0).collect();
+        let mut local = [0.0; 8];
+        sc.gather(&u, &mut local);
+        for l in 0..8 {
+            let want: f64 = (0..ng).map(|g| t[l][g] * u[globals[g]]).sum();
+            assert!((local[l] - want).abs() < 1e-14, "x[{l}]");
         }
     }
 }

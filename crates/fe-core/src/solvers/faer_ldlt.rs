@@ -81,24 +81,16 @@ impl Permuted {
 
     /// The upper triangle's pattern (the transpose of the lower one): what faer's symbolic
     /// analysis reads in the identity order, whatever side it is told.
-    fn upper_pattern(&self) -> (Vec<usize>, Vec<usize>) {
+    fn upper_pattern(&self) -> CscMatrix {
         let n = self.col_ptr.len() - 1;
-        let mut entries: Vec<(usize, usize)> = (0..n)
+        let pairs: Vec<(usize, usize)> = (0..n)
             .flat_map(|c| {
                 self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]]
                     .iter()
-                    .map(move |&r| (r, c))
+                    .map(move |&r| (c, r))
             })
             .collect();
-        entries.sort_unstable();
-        let mut col_ptr = vec![0; n + 1];
-        for &(c, _) in &entries {
-            col_ptr[c + 1] += 1;
-        }
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        (col_ptr, entries.into_iter().map(|e| e.1).collect())
+        CscMatrix::from_pattern(n, &pairs)
     }
 }
 
@@ -133,9 +125,9 @@ impl FaerLdlt {
             None => ((0..a.n).collect(), (0..a.n).collect()),
         };
         let permuted = Permuted::new(a, forward, &inverse);
-        let (upper_ptr, upper_idx) = permuted.upper_pattern();
+        let upper = permuted.upper_pattern();
         let sym = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(a.n, a.n, &upper_ptr, None, &upper_idx),
+            SymbolicSparseColMatRef::new_checked(a.n, a.n, &upper.col_ptr, None, &upper.row_idx),
             Side::Upper,
             SymmetricOrdering::Identity,
             Self::params(),
