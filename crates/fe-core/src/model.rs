@@ -130,7 +130,7 @@ impl CellModel {
             )));
         }
         let dofs = DofMap::new(&mesh, top)?;
-        let mut element_scatter: Vec<Scatter> = mesh
+        let element_scatter: Vec<Scatter> = mesh
             .elements
             .iter()
             .map(|e| {
@@ -151,7 +151,8 @@ impl CellModel {
         pairs.extend(node_scatter.iter().flat_map(|s| s.pairs()));
         pairs.extend((0..dofs.n_free).map(|i| (i, i)));
         let pattern = CscMatrix::from_pattern(dofs.n_free, &pairs);
-        element_scatter.iter_mut().for_each(|s| s.locate(&pattern));
+        // The element tangents reach the matrix through the plan; only the face nodes' scatters
+        // add matrix entries themselves.
         node_scatter.iter_mut().for_each(|s| s.locate(&pattern));
         let tributary = mesh.bottom_tributary_lengths();
         let geometry = ElementShapes::new(&mesh.elements);

@@ -142,10 +142,15 @@ impl Scatter {
         }
     }
 
-    /// `R += Tᵀ r`, `K += Tᵀ k T` (k is `nl × nl`, row-major).
+    /// `R += Tᵀ r`, `K += Tᵀ k T` (k is `nl × nl`, row-major); adding to a matrix needs the
+    /// positions of [`Scatter::locate`].
     pub(crate) fn add(&self, r: &[f64], k: Option<&[f64]>, residual: &mut [f64], matrix: Option<&mut CscMatrix>) {
         let ng = self.globals.len();
         let nl = r.len();
+        debug_assert!(
+            matrix.is_none() || self.positions.len() == ng * ng,
+            "a scatter adds to a matrix only after locate"
+        );
         if let Some(direct) = &self.direct {
             for (l, g) in direct.iter().enumerate() {
                 if let Some(g) = g {
