@@ -4,10 +4,11 @@
 
 use rayon::prelude::*;
 
-use crate::assembly_plan::BLOCK;
+use crate::assembly_plan::{AssemblyPlan, BLOCK};
 use crate::element::{q4_element_with, stress_forces, Request};
 use crate::error::FeError;
 use crate::model::{CellModel, Evaluation};
+use crate::scatter::Scatter;
 use crate::sparse::CscMatrix;
 use crate::state::CellState;
 
@@ -45,8 +46,7 @@ impl CellModel {
         let (law, vol) = (self.law.as_ref(), self.volumetric);
         let (plan, scatters) = (&self.plan, &self.element_scatter);
         let n_elements = self.geometry.len();
-        let (blocks, tied_blocks) = self.blocks.split_at_mut(n_elements * BLOCK);
-        self.element_energies.resize(n_elements, [0.0; 3]);
+        let blocks = &mut self.blocks[..n_elements * BLOCK];
         let shapes = &self.geometry;
         let failure = scatters
             .par_iter()
@@ -60,11 +60,7 @@ impl CellModel {
                 if !energies && hl > 0 {
                     h_old[..hl].chunks_mut(hl / 4).for_each(|h| law.fold_history(dt, h));
                 }
-                let ul = plan.gather_direct(e, u).unwrap_or_else(|| {
-                    let mut ul = [0.0; 8];
-                    sc.gather(u, &mut ul);
-                    ul
-                });
+                let ul = element_unknowns(plan, sc, e, u);
                 match q4_element_with(el, &ul, law, vol, dt, &h_old[..hl], &mut h_new[..hl], request) {
                     Ok(out) => {
                         block[..8].copy_from_slice(out.residual.as_slice());
@@ -96,26 +92,7 @@ impl CellModel {
         if let Some((_, error)) = failure {
             return Err(error);
         }
-        // The tied elements' blocks over their global unknowns.
-        let mut tied_slices = Vec::with_capacity(plan.tied.len());
-        let mut rest = tied_blocks;
-        let mut offset = n_elements * BLOCK;
-        for &(e, at) in &plan.tied {
-            let ng = scatters[e].globals().len();
-            debug_assert_eq!(at, offset, "the plan's tied blocks follow each other");
-            offset += ng + ng * ng;
-            let (this, tail) = rest.split_at_mut(ng + ng * ng);
-            tied_slices.push((e, this));
-            rest = tail;
-        }
-        let blocks_read: &[f64] = blocks;
-        tied_slices.par_iter_mut().for_each(|(e, out)| {
-            let block = &blocks_read[*e * BLOCK..(*e + 1) * BLOCK];
-            let ng = scatters[*e].globals().len();
-            let (r_out, k_out) = out.split_at_mut(ng);
-            let k = request.tangent.then(|| &block[8..]);
-            scatters[*e].transform(&block[..8], k, r_out, k_out);
-        });
+        plan.transform_tied(scatters, &mut self.blocks, request.tangent);
         plan.sum_into(&self.blocks, residual, tangent);
         let mut eval = Evaluation {
             has_energies: energies || self.history_len == 0,
@@ -151,8 +128,7 @@ impl CellModel {
             .par_iter()
             .enumerate()
             .map(|(e, sc)| {
-                let mut ul = [0.0; 8];
-                sc.gather(u, &mut ul);
+                let ul = element_unknowns(&self.plan, sc, e, u);
                 let f = stress_forces(self.geometry.of(e), &ul, small, |gp| stress(e, gp));
                 std::array::from_fn(|i| scale * f[i])
             })
@@ -161,4 +137,15 @@ impl CellModel {
             sc.add(f, None, residual, None);
         }
     }
+}
+
+/// The local values of element `e` (scattering through `sc`) from the unknowns `u`: from the
+/// plan's flat map when the element has no tied unknowns, else through its ties.
+#[inline]
+pub(crate) fn element_unknowns(plan: &AssemblyPlan, sc: &Scatter, e: usize, u: &[f64]) -> [f64; 8] {
+    plan.gather_direct(e, u).unwrap_or_else(|| {
+        let mut ul = [0.0; 8];
+        sc.gather(u, &mut ul);
+        ul
+    })
 }

@@ -29,9 +29,9 @@ pub(crate) struct AssemblyPlan {
     local_dofs: Vec<[u32; 8]>,
     /// Per element, whether it has tied unknowns.
     tied_flag: Vec<bool>,
-    /// Elements with tied unknowns, ascending, with the offset of their transformed block
-    /// (`ng` residual values, then `ng × ng` tangent) in the buffer.
-    pub(crate) tied: Vec<(usize, usize)>,
+    /// Elements with tied unknowns, ascending; their transformed blocks (`ng` residual values,
+    /// then `ng × ng` tangent) follow the local blocks in this order.
+    pub(crate) tied: Vec<usize>,
     /// Length of the buffer: the local blocks, then the tied blocks.
     buffer_len: usize,
     /// `residual_sources[residual_ptr[i]..residual_ptr[i + 1]]`: buffer positions summed into
@@ -104,7 +104,7 @@ impl AssemblyPlan {
                 tied_flag.push(true);
                 let globals = sc.globals();
                 let ng = globals.len();
-                tied.push((e, offset));
+                tied.push(e);
                 for (g, &gg) in globals.iter().enumerate() {
                     residual.push((gg, (offset + g) as u32));
                 }
@@ -129,6 +129,25 @@ impl AssemblyPlan {
             value_ptr,
             value_sources,
         }
+    }
+
+    /// Writes each tied element's `Tᵀ r` (and with `tangent` `Tᵀ k T`) from its local block in
+    /// `buffer` into its transformed block there, in parallel.
+    pub(crate) fn transform_tied(&self, scatters: &[Scatter], buffer: &mut [f64], tangent: bool) {
+        let (blocks, mut rest) = buffer.split_at_mut(self.local_dofs.len() * BLOCK);
+        let mut outputs = Vec::with_capacity(self.tied.len());
+        for &e in &self.tied {
+            let ng = scatters[e].globals().len();
+            let (this, tail) = rest.split_at_mut(ng + ng * ng);
+            outputs.push((e, this.split_at_mut(ng)));
+            rest = tail;
+        }
+        let blocks: &[f64] = blocks;
+        outputs.par_iter_mut().for_each(|(e, (r_out, k_out))| {
+            let block = &blocks[*e * BLOCK..(*e + 1) * BLOCK];
+            let k = tangent.then(|| &block[8..]);
+            scatters[*e].transform(&block[..8], k, r_out, k_out);
+        });
     }
 
     /// A buffer for the element blocks.
@@ -207,12 +226,8 @@ mod tests {
             sc.add(&r, Some(&k), &mut serial_r, Some(&mut serial_k));
             buffer[e * BLOCK..e * BLOCK + 8].copy_from_slice(&r);
             buffer[e * BLOCK + 8..(e + 1) * BLOCK].copy_from_slice(&k);
-            if let Some(&(_, offset)) = plan.tied.iter().find(|&&(t, _)| t == e) {
-                let ng = sc.globals().len();
-                let (ro, ko) = buffer[offset..offset + ng + ng * ng].split_at_mut(ng);
-                sc.transform(&r, Some(&k), ro, ko);
-            }
         }
+        plan.transform_tied(&scatters, &mut buffer, true);
         let (mut r, mut k) = (vec![0.0; n], pattern.clone());
         plan.sum_into(&buffer, &mut r, Some(&mut k));
         ((serial_r, serial_k.values), (r, k.values), plan)

@@ -56,8 +56,7 @@ impl CellModel {
         let mut out = Vec::with_capacity(self.geometry.len());
         for (e, sc) in self.element_scatter.iter().enumerate() {
             let geometry = self.geometry.of(e);
-            let mut ul = [0.0; 8];
-            sc.gather(&state.u, &mut ul);
+            let ul = crate::assembly::element_unknowns(&self.plan, sc, e, &state.u);
             let uv = SVector::<f64, 8>::from_column_slice(&ul);
             let history = &state.history_committed[e * slot..e * slot + slot];
             let (mut iso, mut vol, mut weight) = (Matrix2::zeros(), 0.0, 0.0);

@@ -157,6 +157,7 @@ impl CellModel {
         let tributary = mesh.bottom_tributary_lengths();
         let geometry = ElementShapes::new(&mesh.elements);
         let plan = AssemblyPlan::new(&element_scatter, dofs.n_free, &pattern);
+        let element_energies = vec![[0.0; 3]; geometry.len()];
         Ok(Self {
             history_len: 4 * law.history_len(),
             lift: surface.max_height(),
@@ -170,7 +171,7 @@ impl CellModel {
             element_scatter,
             node_scatter,
             blocks: plan.buffer(),
-            element_energies: Vec::new(),
+            element_energies,
             plan,
             tributary,
             pattern,

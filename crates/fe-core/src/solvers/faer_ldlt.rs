@@ -25,7 +25,7 @@ use crate::sparse::CscMatrix;
 #[derive(Default)]
 pub struct FaerLdlt {
     symbolic: Option<SymbolicCholesky<usize>>,
-    permuted: Permuted,
+    permuted: Option<Permuted>,
     l_values: Vec<f64>,
     factor_mem: Option<MemBuffer>,
     solve_mem: Option<MemBuffer>,
@@ -33,64 +33,53 @@ pub struct FaerLdlt {
     factorised: bool,
 }
 
-/// The lower triangle of `P A Pᵀ`: its pattern, where each value comes from in `A`, and the
+/// The lower triangle of `P A Pᵀ` (its values gathered from `A` at `source`) and the
 /// permutation (`forward[new] = old`).
-#[derive(Default)]
 struct Permuted {
     forward: Vec<usize>,
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
+    lower: CscMatrix,
     source: Vec<usize>,
-    values: Vec<f64>,
     /// Scratch: a right-hand side in the permuted order.
     rhs: Vec<f64>,
 }
 
 impl Permuted {
-    /// The lower triangle of `P A Pᵀ` for the lower triangle of `a`'s pattern, with
-    /// `inverse[old] = new`, rows sorted within each column.
+    /// The lower triangle of `P A Pᵀ` for `a`'s pattern (both triangles), with
+    /// `inverse[old] = new`.
     fn new(a: &CscMatrix, forward: Vec<usize>, inverse: &[usize]) -> Self {
-        let n = a.n;
-        let mut entries: Vec<(usize, usize, usize)> = Vec::with_capacity(a.nnz() / 2 + n);
-        for c in 0..n {
-            for k in a.col_ptr[c]..a.col_ptr[c + 1] {
-                let r = a.row_idx[k];
-                if r >= c {
-                    let (pr, pc) = (inverse[r], inverse[c]);
-                    entries.push((pr.min(pc), pr.max(pc), k));
-                }
-            }
-        }
-        entries.sort_unstable();
-        let mut col_ptr = vec![0; n + 1];
-        for &(c, _, _) in &entries {
-            col_ptr[c + 1] += 1;
-        }
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
+        let pairs: Vec<(usize, usize)> = (0..a.n)
+            .flat_map(|c| a.row_idx[a.col_ptr[c]..a.col_ptr[c + 1]].iter().map(move |&r| (r, c)))
+            .filter(|&(r, c)| r >= c)
+            .map(|(r, c)| (inverse[r].max(inverse[c]), inverse[r].min(inverse[c])))
+            .collect();
+        let lower = CscMatrix::from_pattern(a.n, &pairs);
+        let source = (0..a.n)
+            .flat_map(|c| {
+                lower.row_idx[lower.col_ptr[c]..lower.col_ptr[c + 1]]
+                    .iter()
+                    .map(move |&r| (r, c))
+            })
+            .map(|(r, c)| {
+                a.position(forward[r], forward[c])
+                    .expect("the permuted triangle's entries are the matrix's")
+            })
+            .collect();
         Self {
             forward,
-            col_ptr,
-            row_idx: entries.iter().map(|e| e.1).collect(),
-            source: entries.iter().map(|e| e.2).collect(),
-            values: vec![0.0; entries.len()],
-            rhs: vec![0.0; n],
+            lower,
+            source,
+            rhs: vec![0.0; a.n],
         }
     }
 
     /// The upper triangle's pattern (the transpose of the lower one): what faer's symbolic
     /// analysis reads in the identity order, whatever side it is told.
     fn upper_pattern(&self) -> CscMatrix {
-        let n = self.col_ptr.len() - 1;
-        let pairs: Vec<(usize, usize)> = (0..n)
-            .flat_map(|c| {
-                self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]]
-                    .iter()
-                    .map(move |&r| (c, r))
-            })
+        let l = &self.lower;
+        let pairs: Vec<(usize, usize)> = (0..l.n)
+            .flat_map(|c| l.row_idx[l.col_ptr[c]..l.col_ptr[c + 1]].iter().map(move |&r| (c, r)))
             .collect();
-        CscMatrix::from_pattern(n, &pairs)
+        CscMatrix::from_pattern(l.n, &pairs)
     }
 }
 
@@ -139,7 +128,7 @@ impl FaerLdlt {
         ));
         self.solve_mem = Some(MemBuffer::new(sym.solve_in_place_scratch::<f64>(1, par)));
         self.symbolic = Some(sym);
-        self.permuted = permuted;
+        self.permuted = Some(permuted);
         self.n = a.n;
         Ok(())
     }
@@ -159,16 +148,15 @@ impl LinearSolver for FaerLdlt {
             self.factorised = false;
             return Err(Self::error("matrix has non-finite entries"));
         }
-        let permuted = &mut self.permuted;
-        for (v, &k) in permuted.values.iter_mut().zip(&permuted.source) {
-            *v = a.values[k];
-        }
-        let (Some(sym), Some(mem)) = (&self.symbolic, &mut self.factor_mem) else {
+        let (Some(sym), Some(mem), Some(permuted)) = (&self.symbolic, &mut self.factor_mem, &mut self.permuted) else {
             return Err(Self::error("no symbolic factorisation"));
         };
-        let n = permuted.col_ptr.len() - 1;
-        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &permuted.col_ptr, None, &permuted.row_idx);
-        let mat = SparseColMatRef::new(pattern, &permuted.values);
+        for (v, &k) in permuted.lower.values.iter_mut().zip(&permuted.source) {
+            *v = a.values[k];
+        }
+        let lower = &permuted.lower;
+        let pattern = SymbolicSparseColMatRef::new_checked(lower.n, lower.n, &lower.col_ptr, None, &lower.row_idx);
+        let mat = SparseColMatRef::new(pattern, &lower.values);
         // A failed numeric factorisation leaves a partly overwritten factor: no solve from it.
         self.factorised = false;
         sym.factorize_numeric_ldlt(
@@ -189,7 +177,9 @@ impl LinearSolver for FaerLdlt {
     }
 
     fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolverError> {
-        let (Some(sym), Some(mem), true) = (&self.symbolic, &mut self.solve_mem, self.factorised) else {
+        let (Some(sym), Some(mem), Some(permuted), true) =
+            (&self.symbolic, &mut self.solve_mem, &mut self.permuted, self.factorised)
+        else {
             return Err(SolverError::Usage(
                 "faer-ldlt: solve before a successful factorize".into(),
             ));
@@ -201,7 +191,6 @@ impl LinearSolver for FaerLdlt {
                 b.len()
             )));
         }
-        let permuted = &mut self.permuted;
         for (r, &old) in permuted.rhs.iter_mut().zip(&permuted.forward) {
             *r = b[old];
         }
