@@ -112,6 +112,59 @@ impl CellModel {
         Ok(eval)
     }
 
+    /// The elements' stored energy and dissipation of the state the last evaluation (a
+    /// stress-only one, at the step's solution) left in the trial history of `state`, without
+    /// the kernels ([`crate::Constitutive::book_step`]): the trial history is completed to what
+    /// an energy evaluation would write, and each element's energies sum as in the kernel (its
+    /// Gauss points in order, then the volumetric energy that the last evaluation left in
+    /// `element_energies`), so that they are the energy evaluation's to the bit under
+    /// [`crate::Volumetric::MeanDilatation`]. `None` when the law cannot book (nothing is
+    /// changed then).
+    pub(crate) fn book_elements(&mut self, state: &mut CellState, dt: f64) -> Option<[f64; 2]> {
+        let (slot, hl) = (state.history_slot, self.history_len);
+        if hl == 0 {
+            return None;
+        }
+        let law = self.law.as_ref();
+        let shapes = &self.geometry;
+        let booked = state
+            .history_committed
+            .par_chunks(slot)
+            .zip(state.history_trial.par_chunks_mut(slot))
+            .zip(self.element_energies.par_iter_mut())
+            .enumerate()
+            .map(|(e, ((h_old, h_new), energy))| {
+                let det = &shapes.of(e).det;
+                let (mut stored, mut dissipation) = (0.0, 0.0);
+                for (gp, &weight) in det.iter().enumerate() {
+                    let points = gp * hl / 4..(gp + 1) * hl / 4;
+                    let w = law.book_step(dt, &h_old[points.clone()], &mut h_new[points])?;
+                    stored += weight * w.stored;
+                    dissipation += weight * w.dissipation;
+                }
+                // The stress-only pass left only the volumetric energy in `stored` (a sum
+                // commutes exactly: the kernel's order, `Σ_gp + volumetric`).
+                energy[0] += stored;
+                energy[2] = dissipation;
+                Some(())
+            })
+            .all(|b| b.is_some());
+        if !booked {
+            return None;
+        }
+        let mut sums = [0.0; 2];
+        for &[stored, _, dissipation] in &self.element_energies {
+            sums[0] += stored;
+            sums[1] += dissipation;
+        }
+        if let Some(d) = self.element_dissipation.as_deref_mut() {
+            for (d, energy) in d.iter_mut().zip(&self.element_energies) {
+                *d = energy[2];
+            }
+        }
+        Some(sums)
+    }
+
     /// Adds `scale ∫ Bᵀ vec(P)` of the symmetric in-plane stress `stress(element, gp)` =
     /// (S11, S22, S12) over every element at displacements `u` (`P = F S`, or `S` under small
     /// kinematics) to `residual`: computed in parallel and scattered in element order.

@@ -49,6 +49,15 @@ impl IsochoricResponse {
     }
 }
 
+/// A point's energies at the end of a booked step ([`Constitutive::book_step`]), MPa.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepEnergies {
+    /// Stored (Helmholtz) energy density at the end of the step.
+    pub stored: f64,
+    /// Viscous dissipation density in the step.
+    pub dissipation: f64,
+}
+
 /// Volumetric energy `U(J)` and its first two derivatives.
 #[derive(Debug, Clone, Copy)]
 pub struct VolumetricResponse {
@@ -146,6 +155,14 @@ pub trait Constitutive: Send + Sync {
     /// viscoelastic law folds its decayed branch stresses into one sum). The cache is a pure
     /// function of the history and `dt`; the default caches nothing.
     fn fold_history(&self, _dt: f64, _history: &mut [f64]) {}
+    /// Books a converged step without evaluating the law at `F` again: `history_new` holds what
+    /// [`Constitutive::isochoric_stress`] wrote at the step's solution from `history_old` after
+    /// `dt` (s); completes it to the history [`Constitutive::isochoric`] would have written and
+    /// returns the stored energy and dissipation it would have given. `None` (the default): the
+    /// law cannot, and the caller evaluates [`Constitutive::isochoric`] instead.
+    fn book_step(&self, _dt: f64, _history_old: &[f64], _history_new: &mut [f64]) -> Option<StepEnergies> {
+        None
+    }
     /// The instantaneous (glassy) isochoric response at `f`, no history: for a viscoelastic
     /// law its base (`S_iso`, `∂P_iso/∂F`), for an elastic one its response. The default
     /// evaluates [`Constitutive::isochoric_stress`] with no history and so serves only laws

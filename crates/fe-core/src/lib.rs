@@ -48,7 +48,7 @@ pub mod tangent_check;
 pub mod translation;
 
 pub use constitutive::{
-    Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, VolumetricResponse,
+    Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, StepEnergies, VolumetricResponse,
 };
 pub use contact_law::{ContactLaw, NormalResponse, TangentialResponse};
 pub use error::FeError;

@@ -298,6 +298,26 @@ impl CellModel {
         Ok(eval)
     }
 
+    /// The evaluation `last` (the one that wrote the trial history of `state`: a stress-only
+    /// evaluation under `step` at its solution) with the energies booked, without the element
+    /// kernels ([`crate::Constitutive::book_step`]); afterwards the trial history is the one
+    /// an energy evaluation at that state writes. `None` when the law cannot book: evaluate
+    /// with `energies = true` instead.
+    pub fn book_energies(&mut self, state: &mut CellState, step: &StepLoad, last: &Evaluation) -> Option<Evaluation> {
+        if last.has_energies {
+            return Some(*last);
+        }
+        let start = Instant::now();
+        let [stored, dissipation] = self.book_elements(state, step.dt)?;
+        self.assembly_seconds += start.elapsed().as_secs_f64();
+        Some(Evaluation {
+            stored_energy: stored,
+            dissipation,
+            has_energies: true,
+            ..*last
+        })
+    }
+
     /// Accepts `u` as the converged configuration of `step`: the trial history becomes the
     /// committed one, the interface's stick points move and its friction work is booked
     /// ([`CellModel::commit_contact`]), and the surface position, top load and friction switch

@@ -36,7 +36,9 @@
 //! and leaves the branches unwritten (a procedure commits only the history of an energy pass).
 //! Without a fold for its time step it updates the branches as the energy pass does.
 
-use fe_core::{Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, VolumetricResponse};
+use fe_core::{
+    Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, StepEnergies, VolumetricResponse,
+};
 use nalgebra::Matrix2;
 
 use crate::error::MaterialError;
@@ -81,6 +83,9 @@ pub struct Viscoelastic {
     temperature_c: f64,
     /// `a_T τ_i`, s.
     times: Vec<f64>,
+    /// `1/(4 G_i)`, `G_i = e_i G0` (0 for a branch without stiffness), 1/MPa: the branch
+    /// energy's compliance, so that the energy pass multiplies instead of dividing.
+    quarter_compliances: Vec<f64>,
     log10_shift: f64,
     /// Per-branch factors for the prepared time step.
     prepared: Option<PreparedStep>,
@@ -119,7 +124,8 @@ fn factors_of(prepared: Option<&PreparedStep>, i: usize, dt: f64, tau: f64) -> B
 }
 
 fn dev_norm2(s: &[f64]) -> f64 {
-    let m = (s[0] + s[1] + s[3]) / 3.0;
+    const THIRD: f64 = 1.0 / 3.0;
+    let m = (s[0] + s[1] + s[3]) * THIRD;
     (s[0] - m).powi(2) + (s[1] - m).powi(2) + (s[3] - m).powi(2) + 2.0 * s[2] * s[2]
 }
 
@@ -177,12 +183,25 @@ impl Viscoelastic {
         };
         let a_t = 10f64.powf(log10_shift);
         let times = prony.terms().iter().map(|t| a_t * t.tau_s).collect();
+        let g0 = 2.0 * (base.c10 + base.c01);
+        let quarter_compliances = prony
+            .terms()
+            .iter()
+            .map(|t| {
+                if t.fraction > 0.0 {
+                    0.25 / (t.fraction * g0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         Ok(Self {
             base,
             prony,
             shift,
             temperature_c,
             times,
+            quarter_compliances,
             log10_shift,
             prepared: None,
         })
@@ -230,7 +249,7 @@ impl Viscoelastic {
                 &step,
             ),
             _ => {
-                let (sums, fold) = self.update_branches::<ENERGIES>(dt, history_old, history_new, &base, &step);
+                let (sums, fold) = self.update_branches::<ENERGIES>(dt, history_old, history_new, &step);
                 history_new[FOLD_AT..FOLD_DT_AT].copy_from_slice(&fold);
                 history_new[FOLD_DT_AT] = dt;
                 sums
@@ -256,17 +275,24 @@ impl Viscoelastic {
             .ok_or(ConstitutiveError::InvertedElement { det_f: f.determinant() })?;
         let s2 = finv * base.stress;
         let s_new = [s2[(0, 0)], s2[(1, 1)], 0.5 * (s2[(0, 1)] + s2[(1, 0)]), s33];
-        let s_old = &history_old[..NS];
-        let ds: [f64; NS] = std::array::from_fn(|k| s_new[k] - s_old[k]);
-        let g0 = 2.0 * (self.base.c10 + self.base.c01);
         let c = f.transpose() * f;
-        // E11, E22, E12 and W_iso now and at the last step.
+        // E11, E22, E12 and W_iso.
         let state_new = [
             0.5 * (c[(0, 0)] - 1.0),
             0.5 * (c[(1, 1)] - 1.0),
             0.5 * c[(0, 1)],
             base.stored_energy,
         ];
+        Ok((base, self.step_from::<ENERGIES>(s_new, state_new, history_old)))
+    }
+
+    /// The step quantities from the base's `S_iso` (MPa) and strain state now and the history
+    /// of the last step ([`Self::base_step`] without the base's evaluation).
+    #[inline]
+    fn step_from<const ENERGIES: bool>(&self, s_new: [f64; NS], state_new: [f64; NE], history_old: &[f64]) -> BaseStep {
+        let s_old = &history_old[..NS];
+        let ds: [f64; NS] = std::array::from_fn(|k| s_new[k] - s_old[k]);
+        let g0 = 2.0 * (self.base.c10 + self.base.c01);
         let state_old = &history_old[STATE_AT..FOLD_AT];
         let de: [f64; 3] = std::array::from_fn(|k| state_new[k] - state_old[k]);
         // ∫ (S_iso − S_iso,old) : dE over the step, exact on any path (S_iso = ∂W_iso/∂E), and
@@ -280,17 +306,15 @@ impl Viscoelastic {
         } else {
             (0.0, 1.0, 1.0)
         };
-        let step = BaseStep {
+        BaseStep {
             s_new,
             ds,
             state_new,
             de,
-            g0,
             base_work,
             kappa_old,
             kappa_new,
-        };
-        Ok((base, step))
+        }
     }
 
     /// Updates the branch stresses `Q_i` into `history_new` and sums `S = e∞ S_iso + Σ Q_i`,
@@ -302,14 +326,13 @@ impl Viscoelastic {
         dt: f64,
         history_old: &[f64],
         history_new: &mut [f64],
-        base: &IsochoricResponse,
         step: &BaseStep,
     ) -> (BranchSums, [f64; NS]) {
         let e_inf = self.prony.relaxed_fraction();
         let mut sums = BranchSums {
             total: std::array::from_fn(|k| e_inf * step.s_new[k]),
             g_alg: e_inf,
-            stored: if ENERGIES { e_inf * base.stored_energy } else { 0.0 },
+            stored: if ENERGIES { e_inf * step.state_new[3] } else { 0.0 },
             dissipation: 0.0,
         };
         let mut fold = [0.0; NS];
@@ -327,7 +350,7 @@ impl Viscoelastic {
             }
             sums.g_alg += e * gam;
             if ENERGIES && e > 0.0 {
-                let (w_new, dissipated) = branch_energies(step, e, &bf, q_old, &q_new);
+                let (w_new, dissipated) = branch_energies(step, e, self.quarter_compliances[i], &bf, q_old, &q_new);
                 sums.stored += w_new;
                 sums.dissipation += dissipated;
             }
@@ -359,8 +382,6 @@ struct BaseStep {
     state_new: [f64; NE],
     /// `ΔE` (11, 22, 12).
     de: [f64; 3],
-    /// `G0 = 2 (c10 + c01)`, MPa.
-    g0: f64,
     /// `∫ (S_iso − S_iso,old) : dE`, MPa (0 without energies).
     base_work: f64,
     /// Energy-measure scale `κ` at the last step (1 without energies).
@@ -385,8 +406,14 @@ struct BranchSums {
 /// the step work of `Q(s) = Q_old e^{−s/τ} + e (S_iso(s) − S_iso,old)` weighted as on the
 /// update's path, less the change of the stored energy (see the module doc).
 #[inline]
-fn branch_energies(step: &BaseStep, e: f64, bf: &BranchFactors, q_old: &[f64], q_new: &[f64; NS]) -> (f64, f64) {
-    let quarter_compliance = 0.25 / (e * step.g0);
+fn branch_energies(
+    step: &BaseStep,
+    e: f64,
+    quarter_compliance: f64,
+    bf: &BranchFactors,
+    q_old: &[f64],
+    q_new: &[f64; NS],
+) -> (f64, f64) {
     let (w_old, w_new) = (
         step.kappa_old * dev_norm2(q_old) * quarter_compliance,
         step.kappa_new * dev_norm2(q_new) * quarter_compliance,
@@ -502,6 +529,21 @@ impl Constitutive for Viscoelastic {
                 .fold(self.prony.relaxed_fraction(), |g, (t, f)| g + t.fraction * f.gamma);
             self.prepared = Some(PreparedStep { dt, factors, g_alg });
         }
+    }
+
+    fn book_step(&self, dt: f64, history_old: &[f64], history_new: &mut [f64]) -> Option<StepEnergies> {
+        // The pass at the solution wrote S_iso and the strain state; the branches and their
+        // fold follow from them and the committed history alone (module doc).
+        let s_new: [f64; NS] = history_new.get(..NS)?.try_into().ok()?;
+        let state_new: [f64; NE] = history_new.get(STATE_AT..FOLD_AT)?.try_into().ok()?;
+        let step = self.step_from::<true>(s_new, state_new, history_old);
+        let (sums, fold) = self.update_branches::<true>(dt, history_old, history_new, &step);
+        history_new[FOLD_AT..FOLD_DT_AT].copy_from_slice(&fold);
+        history_new[FOLD_DT_AT] = dt;
+        Some(StepEnergies {
+            stored: sums.stored,
+            dissipation: sums.dissipation,
+        })
     }
 
     fn fold_history(&self, dt: f64, history: &mut [f64]) {

@@ -375,6 +375,40 @@ fn the_folded_history_gives_the_full_update() {
     }
 }
 
+/// Booking a converged step without the law at `F` (`book_step`, what the energy pass of a
+/// Newton solve does now): after a stress-only pass at the solution, into a trial buffer that
+/// holds an older step's values (the swapped buffers of a procedure), it completes the history
+/// to the full update's bit for bit and gives its stored energy and dissipation to the bit, on
+/// 40 terms over 24 decades, from a history folded for the step's time step (the folded pass
+/// leaves the branches unwritten) and from one folded for another (the pass updates them).
+#[test]
+fn a_booked_step_is_the_full_update() {
+    let mut l = law(&spectrum(40, 24.0), 2e3);
+    let f = Matrix2::new(1.2, 0.3, -0.05, 0.85);
+    let path = [Matrix2::new(1.1, 0.2, 0.0, 0.95), Matrix2::new(1.3, 0.1, -0.1, 0.8)];
+    for dt in [1e-9, 1e-3, 1.0, 1e6] {
+        l.prepare_time_step(dt);
+        for fold_dt in [dt, 0.37 * dt] {
+            let (_, old) = drive(&l, &path, fold_dt);
+            let mut full_history = old.clone();
+            let full = l.isochoric(&f, dt, &old, &mut full_history).unwrap();
+            let (_, stale) = drive(&l, &path[..1], 3.0 * dt);
+            let mut booked_history = stale;
+            l.isochoric_stress(&f, dt, &old, &mut booked_history).unwrap();
+            let booked = l
+                .book_step(dt, &old, &mut booked_history)
+                .expect("the law books its steps");
+            assert_eq!(booked_history, full_history, "dt {dt}, folded at {fold_dt}: history");
+            assert_eq!(booked.stored, full.stored_energy, "dt {dt}: stored energy");
+            assert_eq!(booked.dissipation, full.dissipation, "dt {dt}: dissipation");
+            assert!(booked.dissipation != 0.0 && booked.stored > 0.0);
+        }
+    }
+    // An elastic law has nothing to book.
+    let elastic = MooneyRivlin::new(8.0, 2.0, 2e3).unwrap();
+    assert_eq!(elastic.book_step(1.0, &[], &mut []), None);
+}
+
 /// Stress power `P : ΔF` over the steps `from..to` (trapezoid) and the dissipation booked there.
 fn stress_work(fs: &[Matrix2<f64>], out: &[fe_core::IsochoricResponse], from: usize, to: usize) -> (f64, f64) {
     let mut work = 0.0;
