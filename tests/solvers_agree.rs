@@ -8,11 +8,15 @@ use common::westergaard_run;
 
 #[test]
 fn direct_and_iterative_solvers_agree_to_the_newton_tolerance() {
-    let direct = westergaard_run(0.5, 1.0, &[]);
+    // Newton to 1e−8 of the load (the default is 1e−7), so that the agreement is tested tight.
+    let direct = westergaard_run(0.5, 1.0, &["numerics.relative_tolerance=1e-8"]);
     let iterative = westergaard_run(
         0.5,
         1.0,
-        &["numerics.solver=SprsPcg(tolerance: 1e-12, max_iterations: 200000)"],
+        &[
+            "numerics.relative_tolerance=1e-8",
+            "numerics.solver=SprsPcg(tolerance: 1e-12, max_iterations: 200000)",
+        ],
     );
     assert!(
         iterative.summary.model.solver.contains("pcg"),

@@ -302,7 +302,7 @@ pub struct Numerics {
     pub solver: SolverSpec,
     /// Element (default `MeanDilatation`).
     pub element: ElementSpec,
-    /// Newton residual tolerance relative to the total load (default 1e-8).
+    /// Newton residual tolerance relative to the total load (default 1e-7).
     pub relative_tolerance: f64,
     /// Newton iteration cap per increment (default 25).
     pub max_iterations: usize,
@@ -324,7 +324,7 @@ impl Default for Numerics {
         Self {
             solver: SolverSpec::FaerLdlt,
             element: ElementSpec::MeanDilatation,
-            relative_tolerance: 1e-8,
+            relative_tolerance: 1e-7,
             max_iterations: 25,
             line_search: LineSearchSpec::Energy,
             prony_band_margin: None,

@@ -238,6 +238,7 @@ impl Simulation {
             state = slid_state;
             report.steps += sr.steps;
             report.newton_iterations += sr.newton_iterations;
+            report.chord_iterations += sr.chord_iterations;
             report.cutbacks += sr.cutbacks;
             report.loose_solves += sr.loose_steps;
             report.factorisation_seconds += sr.factorisation_seconds;
@@ -309,6 +310,7 @@ impl Simulation {
             contact_size_um: m.mesh.contact_size,
             steps: report.steps,
             newton_iterations: report.newton_iterations,
+            chord_iterations: report.chord_iterations,
             cutbacks: report.cutbacks,
             augmentations: report.augmentations,
             accepted_loose_steps: report.loose_solves,

@@ -25,6 +25,15 @@
 //! of a state in contact is rejected like an unevaluable one: the cell would float, and the
 //! next tangent would be singular in its vertical motion.
 //!
+//! Chord steps ([`NewtonSettings::chord_contraction`]). In the quadratic region the tangent
+//! hardly changes over the last step (`‖Δu‖` is a few 10⁻⁴ of an element), and the step after
+//! it reaches the tolerance with the factorisation it already has: a chord (modified Newton)
+//! step contracts like `‖K_{k−1}⁻¹ (K_k − K_{k−1})‖ = O(‖Δu_{k−1}‖)`. Such a step is taken at
+//! full length, its trial evaluated without a tangent, and accepted when it halves the
+//! residual; otherwise (and whenever the next step is not a chord step) the tangent is
+//! assembled at the iterate and factorised as in plain Newton. The increment test is the same
+//! (the error left after a full step at the contraction it showed).
+//!
 //! No hidden damping; one `debug` log row per iteration.
 
 use std::time::Instant;
@@ -46,6 +55,12 @@ pub trait NonlinearSystem {
         tangent: Option<&mut CscMatrix>,
         energies: bool,
     ) -> Result<Evaluation, FeError>;
+    /// `last` (the evaluation that was the system's last, without energies) with its energies,
+    /// when the system can book them without evaluating again; `None` (the default): Newton
+    /// evaluates at the solution with `energies = true`.
+    fn book_energies(&mut self, _last: &Evaluation) -> Option<Evaluation> {
+        None
+    }
     /// Whether the residual is the gradient of [`Evaluation::potential`] (else an energy line
     /// search falls back to the residual test).
     fn has_potential(&self) -> bool;
@@ -76,6 +91,10 @@ impl NonlinearSystem for CellStep<'_, '_> {
             .evaluate(self.state, &self.load, u, residual, tangent, energies)
     }
 
+    fn book_energies(&mut self, last: &Evaluation) -> Option<Evaluation> {
+        self.model.book_energies(self.state, &self.load, last)
+    }
+
     fn has_potential(&self) -> bool {
         // A Coulomb interface has no potential.
         !self.model.coulomb(&self.load)
@@ -99,6 +118,11 @@ pub struct NewtonSettings {
     pub max_line_search: usize,
     /// Line search (default `Energy`).
     pub line_search: LineSearch,
+    /// Chord steps (see the module docs): after a full step with `‖R_k‖ ≤ chord_contraction
+    /// ‖R_{k−1}‖`, when `chord_contraction ‖R_k‖` is within the residual tolerance, the next
+    /// step reuses the last factorisation and its trial is evaluated without a tangent
+    /// (default 0.01; 0: every step factorises the tangent at its own iterate).
+    pub chord_contraction: f64,
 }
 
 /// Which test a Newton step must pass (see the module docs).
@@ -121,6 +145,7 @@ impl Default for NewtonSettings {
             increment_tolerance: 1e-9,
             max_line_search: 8,
             line_search: LineSearch::Energy,
+            chord_contraction: 0.01,
         }
     }
 }
@@ -131,6 +156,8 @@ impl Default for NewtonSettings {
 pub struct Converged {
     /// Iterations (linear solves) used.
     pub iterations: usize,
+    /// Of these, chord steps: solves with the factorisation of an earlier iterate's tangent.
+    pub chord_iterations: usize,
     /// Final residual norm, µm·MPa.
     pub residual_norm: f64,
     /// Energies and forces at the solution.
@@ -182,6 +209,9 @@ pub fn solve(
     let mut res_before = f64::INFINITY;
     let mut inc = f64::INFINITY;
     let mut step_length = 0.0;
+    // Whether `matrix` holds the tangent at `u` (false after a chord step), and whether the
+    // solver holds a factorisation a chord step may reuse.
+    let (mut tangent_at_u, mut factorised) = (true, false);
     for it in 0..=settings.max_iterations {
         // The error left after a full step (module docs).
         let rho = res / res_before;
@@ -203,8 +233,12 @@ pub fn solve(
         );
         if done || (it > 0 && res == 0.0) {
             if !eval.has_energies {
-                // The iterations skipped the energies: book them at the solution.
-                eval = system.evaluate(u, &mut r_trial, None, true)?;
+                // The iterations skipped the energies: book them at the solution (from the
+                // last evaluation, which was at `u`, when the system can).
+                eval = match system.book_energies(&eval) {
+                    Some(booked) => booked,
+                    None => system.evaluate(u, &mut r_trial, None, true)?,
+                };
             }
             stats.iterations = it;
             stats.residual_norm = res;
@@ -215,7 +249,49 @@ pub fn solve(
         if it == settings.max_iterations {
             break;
         }
+        // A chord step where the last full step contracted by the chord's rate, and that rate
+        // would bring the residual within its tolerance (else the chord is a wasted pass).
+        let chord_rate = settings.chord_contraction;
+        if factorised
+            && step_length == 1.0
+            && res <= chord_rate * res_before
+            && chord_rate * res <= settings.residual_tolerance
+        {
+            let chord = ChordStep {
+                prescribed,
+                force_controlled,
+                start: &eval,
+                residual_norm: res,
+            };
+            if let Some((trial, res_trial)) = chord.run(
+                system,
+                solver,
+                u,
+                &r,
+                &mut du,
+                &mut rhs,
+                &mut u_trial,
+                &mut r_trial,
+                &mut stats,
+            )? {
+                u.copy_from_slice(&u_trial);
+                std::mem::swap(&mut r, &mut r_trial);
+                step_length = 1.0;
+                inc = du.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                eval = trial;
+                res_before = res;
+                res = res_trial;
+                tangent_at_u = false;
+                stats.chord_iterations += 1;
+                continue;
+            }
+        }
+        if !tangent_at_u {
+            eval = system.evaluate(u, &mut r, Some(matrix), false)?;
+            tangent_at_u = true;
+        }
         direction(solver, matrix, &r, prescribed, &mut du, &mut rhs, &mut stats)?;
+        factorised = true;
         let search = LineSearchRun {
             kind: line_search,
             settings,
@@ -276,6 +352,57 @@ fn direction(
         tracing::debug!(linear_residual = lin, slope, "newton direction");
     }
     Ok(())
+}
+
+/// One chord step from the iterate whose evaluation is `start` (see the module docs).
+struct ChordStep<'a> {
+    prescribed: &'a [usize],
+    force_controlled: bool,
+    start: &'a Evaluation,
+    residual_norm: f64,
+}
+
+impl ChordStep<'_> {
+    /// Solves `K du = −R` with the solver's last factorisation and evaluates `u + du` without a
+    /// tangent, leaving it in `u_trial` and its residual in `r_trial`; returns the trial when it
+    /// halves the residual, else `None` (`r_trial`, the trial history and `du` are then
+    /// scratch).
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &self,
+        system: &mut dyn NonlinearSystem,
+        solver: &mut dyn LinearSolver,
+        u: &[f64],
+        r: &[f64],
+        du: &mut [f64],
+        rhs: &mut [f64],
+        u_trial: &mut [f64],
+        r_trial: &mut [f64],
+        stats: &mut Converged,
+    ) -> Result<Option<(Evaluation, f64)>, FeError> {
+        rhs.iter_mut().zip(r).for_each(|(b, v)| *b = -v);
+        for &p in self.prescribed {
+            rhs[p] = 0.0;
+        }
+        let t0 = Instant::now();
+        solver.solve(rhs, du)?;
+        stats.solve_seconds += t0.elapsed().as_secs_f64();
+        for i in 0..u.len() {
+            u_trial[i] = u[i] + du[i];
+        }
+        let Ok(trial) = system.evaluate(u_trial, r_trial, None, false) else {
+            return Ok(None);
+        };
+        let res_trial = masked_norm(r_trial, self.prescribed);
+        let contact_lost = self.force_controlled && self.start.nodes_in_contact > 0 && trial.nodes_in_contact == 0;
+        let halved = res_trial <= 0.5 * self.residual_norm;
+        tracing::debug!(
+            residual = res_trial,
+            accepted = halved && !contact_lost,
+            "newton chord step"
+        );
+        Ok((halved && !contact_lost).then_some((trial, res_trial)))
+    }
 }
 
 /// One backtracking line search from the iterate whose evaluation is `start`.
@@ -396,12 +523,103 @@ mod tests {
         }
         fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
             self.0 = a.values[0];
+            FACTORISATIONS.with(|n| n.set(n.get() + 1));
             Ok(())
         }
         fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolverError> {
             x[0] = b[0] / self.0;
             Ok(SolveStats::default())
         }
+    }
+
+    thread_local! {
+        /// Factorisations by [`Scalar`] on this thread.
+        static FACTORISATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+
+    /// `u + u³/2 = 3/2` (root 1) from 3 with full steps under `settings`: the solution, the
+    /// solve's statistics and the factorisations it took. With `stress_only_fails`, every
+    /// evaluation without a tangent (a chord trial's) fails.
+    fn cubic(settings: &NewtonSettings, stress_only_fails: bool) -> (f64, Converged, usize) {
+        struct Failing<S>(S);
+        impl<S: NonlinearSystem> NonlinearSystem for Failing<S> {
+            fn evaluate(
+                &mut self,
+                u: &[f64],
+                residual: &mut [f64],
+                tangent: Option<&mut CscMatrix>,
+                energies: bool,
+            ) -> Result<Evaluation, FeError> {
+                if tangent.is_none() && !energies {
+                    return Err(FeError::NotConverged {
+                        iterations: 0,
+                        residual_norm: f64::NAN,
+                        increment_norm: f64::NAN,
+                    });
+                }
+                self.0.evaluate(u, residual, tangent, energies)
+            }
+            fn has_potential(&self) -> bool {
+                false
+            }
+            fn force_controlled(&self, _prescribed: &[usize]) -> bool {
+                false
+            }
+        }
+        let mut cubic = OneUnknown {
+            residual: |u: f64| u + 0.5 * u.powi(3) - 1.5,
+            tangent: |u: f64| 1.0 + 1.5 * u * u,
+        };
+        let mut u = [3.0];
+        let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
+        FACTORISATIONS.with(|n| n.set(0));
+        let c = if stress_only_fails {
+            solve(
+                &mut Failing(cubic),
+                &mut Scalar(1.0),
+                &mut matrix,
+                &mut u,
+                &[],
+                settings,
+            )
+        } else {
+            solve(&mut cubic, &mut Scalar(1.0), &mut matrix, &mut u, &[], settings)
+        }
+        .unwrap();
+        (u[0], c, FACTORISATIONS.with(|n| n.get()))
+    }
+
+    /// Chord steps: where the last step contracted the residual 100-fold and one more such
+    /// contraction meets the tolerance, the solve reuses its factorisation for the last step
+    /// (one factorisation fewer than plain Newton, the same error bound); a chord trial that
+    /// cannot be used (here: every stress-only evaluation fails) leaves the plain Newton
+    /// iterates, to the bit.
+    #[test]
+    fn a_chord_step_saves_the_last_factorisation() {
+        let chord = NewtonSettings {
+            residual_tolerance: 1e-6,
+            increment_tolerance: 1e-9,
+            line_search: LineSearch::None,
+            ..NewtonSettings::default()
+        };
+        let plain = NewtonSettings {
+            chord_contraction: 0.0,
+            ..chord
+        };
+        let (u_plain, c_plain, f_plain) = cubic(&plain, false);
+        let (u_chord, c_chord, f_chord) = cubic(&chord, false);
+        assert_eq!(c_plain.chord_iterations, 0);
+        assert_eq!(f_plain, c_plain.iterations);
+        assert!(c_chord.chord_iterations >= 1, "{c_chord:?}");
+        assert_eq!(f_chord + c_chord.chord_iterations, c_chord.iterations);
+        assert!(f_chord < f_plain, "{f_chord} factorisations against {f_plain}");
+        assert!(c_chord.residual_norm <= chord.residual_tolerance);
+        for u in [u_plain, u_chord] {
+            assert!((u - 1.0).abs() <= chord.increment_tolerance, "error {}", u - 1.0);
+        }
+        let (u_fallback, c_fallback, f_fallback) = cubic(&chord, true);
+        assert_eq!((u_fallback, c_fallback.chord_iterations), (u_plain, 0));
+        assert_eq!((c_fallback.iterations, f_fallback), (c_plain.iterations, f_plain));
     }
 
     /// The increment test on the error left after a step: exact Newton (quadratic) and a
@@ -413,6 +631,8 @@ mod tests {
             residual_tolerance: 1e-6,
             increment_tolerance: 1e-9,
             line_search: LineSearch::None,
+            // Plain Newton: every step at its own tangent.
+            chord_contraction: 0.0,
             ..NewtonSettings::default()
         };
         for k in [1.0, 1.6] {

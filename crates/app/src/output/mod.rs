@@ -92,10 +92,11 @@ pub fn human_summary(result: &RunResult) -> String {
     );
     let _ = writeln!(
         out,
-        "solved    {} increments, {} Newton iterations, {} cut-backs, {} augmentations in {:.3} s \
+        "solved    {} increments, {} Newton iterations ({} chord), {} cut-backs, {} augmentations in {:.3} s \
          (mesh {:.3}, assembly {:.3}, factorisation {:.3}, solve {:.3})",
         s.steps,
         s.newton_iterations,
+        s.chord_iterations,
         s.cutbacks,
         s.augmentations,
         s.wall_s,

@@ -184,6 +184,9 @@ pub struct RunSummary {
     pub steps: usize,
     /// Newton iterations in all.
     pub newton_iterations: usize,
+    /// Of these, chord steps: solves with the factorisation of an earlier iterate
+    /// (`fe_core::newton`); the others each factorised their tangent.
+    pub chord_iterations: usize,
     /// Cut-backs.
     pub cutbacks: usize,
     /// Augmented-Lagrange loops.

@@ -61,6 +61,8 @@ pub struct IndentationReport {
     pub steps: usize,
     /// Newton iterations (linear solves) in all.
     pub newton_iterations: usize,
+    /// Of these, chord steps (solves with an earlier iterate's factorisation).
+    pub chord_iterations: usize,
     /// Cut-backs taken.
     pub cutbacks: usize,
     /// Augmentation loops done.
@@ -88,6 +90,7 @@ pub struct IndentationReport {
 impl IndentationReport {
     fn add(&mut self, c: &Converged) {
         self.newton_iterations += c.iterations;
+        self.chord_iterations += c.chord_iterations;
         self.factorisation_seconds += c.factorisation_seconds;
         self.solve_seconds += c.solve_seconds;
         self.loose_solves += usize::from(c.loose);

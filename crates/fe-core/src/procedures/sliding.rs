@@ -63,6 +63,8 @@ pub struct SlidingReport {
     pub steps: usize,
     /// Newton iterations.
     pub newton_iterations: usize,
+    /// Of these, chord steps (solves with an earlier iterate's factorisation).
+    pub chord_iterations: usize,
     /// Newton iterations of the attempts that failed and were cut back.
     pub failed_newton_iterations: usize,
     /// Cut-backs.
@@ -520,6 +522,7 @@ impl<'m, 'o> Sliding<'m, 'o> {
     /// surface's `F_x ds` and the top load's work, trapezoidal) and the observed contact.
     fn accept(&mut self, c: &Converged, load: &StepLoad, u: &[f64], ds: f64) {
         self.report.newton_iterations += c.iterations;
+        self.report.chord_iterations += c.chord_iterations;
         self.report.loose_steps += usize::from(c.loose);
         self.report.factorisation_seconds += c.factorisation_seconds;
         self.report.solve_seconds += c.solve_seconds;
