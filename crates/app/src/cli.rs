@@ -107,9 +107,11 @@ Open DIR/report.html for the results with plots, DIR/run.pvd in ParaView for the
 OUT/report.html links every run's report; OUT/mu_temperature.svg plots µ(T) beside the study's Table 3.")]
     Sweep(SweepArgs),
     /// Time a scene: run it several times and print the median time and its split; or, with
-    /// --ladder, run the refinement ladder behind the presets' errors and times.
+    /// --ladder, run the refinement ladder behind the presets' errors and times; or, with
+    /// --passes, time the parts of one sliding step.
     #[command(after_help = "Examples:
   hysfric bench --repeat 3 --set mesh.contact_size_um=0.5
+  hysfric bench --passes --repeat 30           # one sliding step's parts, in factorisations
   hysfric bench --ladder --out out/ladder       # the presets' errors and times (docs/presets.md)")]
     Bench(BenchArgs),
     /// µ(v) or µ(T) of a scene with the steady-state procedure, by continuation.
@@ -419,6 +421,12 @@ pub struct BenchArgs {
     /// already done is skipped.
     #[arg(long)]
     pub ladder: bool,
+    /// Time the parts of one sliding step instead, in one process after the indentation:
+    /// the assembly pass with and without the tangent, the energy pass and the energy booking
+    /// that replaces it, a numeric factorisation and a solve, interleaved --repeat times;
+    /// prints their medians in ms and in factorisations.
+    #[arg(long, conflicts_with = "ladder")]
+    pub passes: bool,
     /// With --ladder: the output directory.
     #[arg(long, default_value = "out/ladder", requires = "ladder")]
     pub out: PathBuf,

@@ -152,6 +152,44 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
     }
 }
 
+/// `bench --passes` times each part of a sliding step on the indented default scene (a
+/// coarse face keeps it short) and says so for every part; the 40-term rubber books its
+/// energies. A scene that does not slide gets a clear error.
+#[test]
+fn bench_passes_times_the_parts_of_a_sliding_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hysfric(
+        &["bench", "--passes", "--repeat", "3", "--set", "mesh.contact_size_um=2.0"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for part in [
+        "assembly with tangent",
+        "assembly without tangent",
+        "energy pass (evaluation)",
+        "energy booking",
+        "numeric factorisation",
+        "solve",
+    ] {
+        let line = out.lines().find(|l| l.contains(part)).unwrap_or_else(|| panic!("no {part}: {out}"));
+        let ms: f64 = line
+            .split_whitespace()
+            .rev()
+            .nth(3)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no time in {line:?}"));
+        assert!(ms > 0.0 && ms.is_finite(), "{line}");
+    }
+    assert!(!out.contains("not available"), "{out}");
+    let o = hysfric(
+        &["bench", "--passes", "--repeat", "3", "--set", "mesh.contact_size_um=2.0", "--set", "loading.speed_mm_s=0.0"],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("loading.speed_mm_s"), "{}", stderr(&o));
+}
+
 #[test]
 fn help_describes_the_commands() {
     let dir = tempfile::tempdir().unwrap();

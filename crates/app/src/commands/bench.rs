@@ -12,6 +12,9 @@ pub fn bench(args: BenchArgs) -> Result<(), AppError> {
     if args.ladder {
         return ladder(&args);
     }
+    if args.passes {
+        return super::passes::passes(&args);
+    }
     let scene = super::load(args.scene.as_deref(), &args.overrides)?;
     let mut walls = Vec::new();
     let mut last = None;

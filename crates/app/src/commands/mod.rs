@@ -6,6 +6,7 @@ mod check;
 mod curves;
 mod example;
 mod fit;
+mod passes;
 mod run;
 mod spectral;
 mod steady_curve;
