@@ -88,3 +88,41 @@ fn booked_energies_are_the_energy_evaluation() {
         );
     }
 }
+
+/// Through a Newton solve (`fe_core::newton::solve` on a `CellStep`): the converged
+/// evaluation's energies, booked from the last stress-only pass, are those of an energy
+/// evaluation at the solution to the bit, and so is the committed history it leaves.
+#[test]
+fn newton_books_the_energies_of_its_solution() {
+    use fe_core::newton::{solve, CellStep, NewtonSettings};
+    let (mut model, mut state) = indented(Volumetric::MeanDilatation);
+    let step = sliding_probe(&model, &mut state, 0.3, 1e-3);
+    let mut u = state.u.clone();
+    let settings = NewtonSettings {
+        residual_tolerance: 1e-8 * state.load,
+        increment_tolerance: 1e-6,
+        ..NewtonSettings::default()
+    };
+    let mut solved = state.clone();
+    let mut matrix = model.matrix();
+    let c = {
+        let mut system = CellStep {
+            model: &mut model,
+            state: &mut solved,
+            load: step,
+        };
+        solve(&mut system, &mut FaerLu::default(), &mut matrix, &mut u, &[], &settings).unwrap()
+    };
+    assert!(c.iterations >= 2 && c.evaluation.has_energies, "{c:?}");
+    let mut evaluated = state.clone();
+    let mut r = vec![0.0; u.len()];
+    let full = model.evaluate(&mut evaluated, &step, &u, &mut r, None, true).unwrap();
+    assert_eq!(c.evaluation.stored_energy, full.stored_energy);
+    assert_eq!(c.evaluation.dissipation, full.dissipation);
+    assert!(full.dissipation > 0.0);
+    assert_eq!(
+        next_residual(&mut model, solved, &step, &u),
+        next_residual(&mut model, evaluated, &step, &u),
+        "the history Newton leaves differs from the energy evaluation's"
+    );
+}

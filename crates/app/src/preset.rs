@@ -15,7 +15,7 @@
 //! | half-element steps on a contact of < 32 nodes | yes | yes | no |
 //! | Prony terms outside the run's band folded (margin) | no | 1000 | 100 |
 //! | block height (`block.height_um`) | 500 µm | 500 µm | min(500 µm, 2 periods) |
-//! | Newton tolerance (`numerics.relative_tolerance`) | 1e−8 | 1e−8 | 1e−5 |
+//! | Newton tolerance (`numerics.relative_tolerance`) | 1e−7 | 1e−7 | 1e−5 |
 //! | steady test (`loading.steady_tolerance`) | 0.005 | 0.005 | 0.02 |
 //!
 //! The block: the contact's fields decay like `exp(−2πy/λ)` (3e−6 at two periods), so the height beyond

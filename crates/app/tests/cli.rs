@@ -159,7 +159,14 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
 fn bench_passes_times_the_parts_of_a_sliding_step() {
     let dir = tempfile::tempdir().unwrap();
     let o = hysfric(
-        &["bench", "--passes", "--repeat", "3", "--set", "mesh.contact_size_um=2.0"],
+        &[
+            "bench",
+            "--passes",
+            "--repeat",
+            "3",
+            "--set",
+            "mesh.contact_size_um=2.0",
+        ],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -172,7 +179,10 @@ fn bench_passes_times_the_parts_of_a_sliding_step() {
         "numeric factorisation",
         "solve",
     ] {
-        let line = out.lines().find(|l| l.contains(part)).unwrap_or_else(|| panic!("no {part}: {out}"));
+        let line = out
+            .lines()
+            .find(|l| l.contains(part))
+            .unwrap_or_else(|| panic!("no {part}: {out}"));
         let ms: f64 = line
             .split_whitespace()
             .rev()
@@ -183,7 +193,16 @@ fn bench_passes_times_the_parts_of_a_sliding_step() {
     }
     assert!(!out.contains("not available"), "{out}");
     let o = hysfric(
-        &["bench", "--passes", "--repeat", "3", "--set", "mesh.contact_size_um=2.0", "--set", "loading.speed_mm_s=0.0"],
+        &[
+            "bench",
+            "--passes",
+            "--repeat",
+            "3",
+            "--set",
+            "mesh.contact_size_um=2.0",
+            "--set",
+            "loading.speed_mm_s=0.0",
+        ],
         dir.path(),
     );
     assert!(!o.status.success());

@@ -118,8 +118,10 @@ impl CellModel {
     /// an energy evaluation would write, and each element's energies sum as in the kernel (its
     /// Gauss points in order, then the volumetric energy that the last evaluation left in
     /// `element_energies`), so that they are the energy evaluation's to the bit under
-    /// [`crate::Volumetric::MeanDilatation`]. `None` when the law cannot book (nothing is
-    /// changed then).
+    /// [`crate::Volumetric::MeanDilatation`]. `None` when the law cannot book; a law that
+    /// declines declines at its first point (the default), and the caller then evaluates with
+    /// energies, which rewrites whatever a partial booking wrote. Not idempotent: call it once
+    /// after the stress-only pass it completes.
     pub(crate) fn book_elements(&mut self, state: &mut CellState, dt: f64) -> Option<[f64; 2]> {
         let (slot, hl) = (state.history_slot, self.history_len);
         if hl == 0 {

@@ -94,8 +94,8 @@ pub struct CellModel {
     pattern: CscMatrix,
     /// History values per element (4 integration points × the law's length).
     pub(crate) history_len: usize,
-    /// Per element, the viscous dissipation of the last evaluation with energies, when
-    /// tracked ([`CellModel::track_element_dissipation`]).
+    /// Per element, the viscous dissipation of the last evaluation with energies (or of the
+    /// last booking, [`CellModel::book_energies`]), when tracked ([`CellModel::track_element_dissipation`]).
     pub(crate) element_dissipation: Option<Vec<f64>>,
     assembly_seconds: f64,
 }
@@ -302,7 +302,9 @@ impl CellModel {
     /// evaluation under `step` at its solution) with the energies booked, without the element
     /// kernels ([`crate::Constitutive::book_step`]); afterwards the trial history is the one
     /// an energy evaluation at that state writes. `None` when the law cannot book: evaluate
-    /// with `energies = true` instead.
+    /// with `energies = true` instead. Call it once after that stress-only evaluation and
+    /// before any other: it completes that evaluation's trial history and adds to its
+    /// per-element energies.
     pub fn book_energies(&mut self, state: &mut CellState, step: &StepLoad, last: &Evaluation) -> Option<Evaluation> {
         if last.has_energies {
             return Some(*last);

@@ -30,8 +30,10 @@
 //! it reaches the tolerance with the factorisation it already has: a chord (modified Newton)
 //! step contracts like `‖K_{k−1}⁻¹ (K_k − K_{k−1})‖ = O(‖Δu_{k−1}‖)`. Such a step is taken at
 //! full length, its trial evaluated without a tangent, and accepted when it halves the
-//! residual; otherwise (and whenever the next step is not a chord step) the tangent is
-//! assembled at the iterate and factorised as in plain Newton. The increment test is the same
+//! residual (and, under a top load, keeps some contact); otherwise, and whenever the next step
+//! is not a chord step, the tangent is assembled at the iterate (a pass of its own after an
+//! accepted chord step) and factorised as in plain Newton. A chord step that itself
+//! contracted 100-fold may be followed by another on the same factorisation. The increment test is the same
 //! (the error left after a full step at the contraction it showed).
 //!
 //! No hidden damping; one `debug` log row per iteration.
@@ -365,8 +367,8 @@ struct ChordStep<'a> {
 impl ChordStep<'_> {
     /// Solves `K du = −R` with the solver's last factorisation and evaluates `u + du` without a
     /// tangent, leaving it in `u_trial` and its residual in `r_trial`; returns the trial when it
-    /// halves the residual, else `None` (`r_trial`, the trial history and `du` are then
-    /// scratch).
+    /// halves the residual without losing every contact, else `None` (also when the solve or
+    /// the evaluation fails; `r_trial`, the trial history and `du` are then scratch).
     #[allow(clippy::too_many_arguments)]
     fn run(
         &self,
@@ -385,8 +387,13 @@ impl ChordStep<'_> {
             rhs[p] = 0.0;
         }
         let t0 = Instant::now();
-        solver.solve(rhs, du)?;
+        let solved = solver.solve(rhs, du);
         stats.solve_seconds += t0.elapsed().as_secs_f64();
+        if solved.is_err() {
+            // An iterative solver may miss its tolerance on this right-hand side: plain Newton
+            // goes on from `u`.
+            return Ok(None);
+        }
         for i in 0..u.len() {
             u_trial[i] = u[i] + du[i];
         }
@@ -620,6 +627,44 @@ mod tests {
         let (u_fallback, c_fallback, f_fallback) = cubic(&chord, true);
         assert_eq!((u_fallback, c_fallback.chord_iterations), (u_plain, 0));
         assert_eq!((c_fallback.iterations, f_fallback), (c_plain.iterations, f_plain));
+    }
+
+    /// A chord step accepted short of the tolerance is followed by a Newton step at the tangent
+    /// of its own point: on the cubic with a chord rate of 0.05 and a tolerance of 2.5e−4 the
+    /// iterates are four Newton steps, one chord step on the fourth iterate's tangent and
+    /// Newton steps from there, to the bit (a stale tangent after the chord step fails it).
+    #[test]
+    fn an_unfinished_chord_step_is_followed_by_its_own_tangent() {
+        let settings = NewtonSettings {
+            residual_tolerance: 2.5e-4,
+            increment_tolerance: 1e-9,
+            line_search: LineSearch::None,
+            chord_contraction: 0.05,
+            ..NewtonSettings::default()
+        };
+        let (u, c, factorisations) = cubic(&settings, false);
+        let (r, k) = (|u: f64| u + 0.5 * u.powi(3) - 1.5, |u: f64| 1.0 + 1.5 * u * u);
+        let mut x = 3.0f64;
+        let mut tangents = Vec::new();
+        for _ in 0..4 {
+            tangents.push(k(x));
+            x += -r(x) / k(x);
+        }
+        // The chord step reuses the fourth factorisation (the tangent at the third iterate).
+        x += -r(x) / tangents[3];
+        assert!(
+            r(x).abs() > settings.residual_tolerance,
+            "the chord step must fall short"
+        );
+        let mut newton_after = 0;
+        while r(x).abs() > 1e-3 * settings.residual_tolerance {
+            x += -r(x) / k(x);
+            newton_after += 1;
+        }
+        assert_eq!(c.chord_iterations, 1, "{c:?}");
+        assert_eq!(c.iterations, 4 + 1 + newton_after);
+        assert_eq!(factorisations, 4 + newton_after);
+        assert_eq!(u, x, "the iterates after the chord step");
     }
 
     /// The increment test on the error left after a step: exact Newton (quadratic) and a

@@ -33,8 +33,10 @@
 //! updates every branch and also folds `H` for its own time step into the history, and
 //! [`Constitutive::fold_history`] refolds a committed history for another time step once per
 //! step; a stress-only pass at the folded time step then costs O(1) instead of O(n) per point
-//! and leaves the branches unwritten (a procedure commits only the history of an energy pass).
-//! Without a fold for its time step it updates the branches as the energy pass does.
+//! and leaves the branches unwritten (a procedure commits only the history of an energy pass,
+//! or of a stress-only pass at the solution completed by [`Constitutive::book_step`], which
+//! updates the branches from the `S_iso` and strain state that pass wrote). Without a fold for
+//! its time step it updates the branches as the energy pass does.
 
 use fe_core::{
     Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, StepEnergies, VolumetricResponse,

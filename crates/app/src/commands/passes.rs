@@ -31,18 +31,18 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let scene = super::load(args.scene.as_deref(), &args.overrides)?;
     let mut simulation = Simulation::new(scene.clone())?;
     let (model, solver) = simulation.model_and_solver();
-    let (mut state, _) = indent(
-        model,
-        solver,
-        scene.loading.pressure_mpa,
-        &wiring::indentation_settings(&scene),
-    )?;
     let sliding = wiring::sliding_settings(&scene, model.surface.as_ref(), model.mesh.contact_size);
     if sliding.speed <= 0.0 {
         return Err(AppError::Invalid(
             "bench --passes times a sliding step: the scene needs loading.speed_mm_s > 0".into(),
         ));
     }
+    let (mut state, _) = indent(
+        model,
+        solver,
+        scene.loading.pressure_mpa,
+        &wiring::indentation_settings(&scene),
+    )?;
     let ds = sliding.slide_increment;
     let step = StepLoad {
         dt: ds / sliding.speed,

@@ -41,6 +41,7 @@ pub fn solve_in_stages(
         };
         let c = newton::solve(&mut staged, solver, matrix, u, &[], ns)?;
         total.iterations += c.iterations;
+        total.chord_iterations += c.chord_iterations;
         total.factorisation_seconds += c.factorisation_seconds;
         total.solve_seconds += c.solve_seconds;
         total.residual_norm = c.residual_norm;
