@@ -105,9 +105,7 @@ impl CellModel {
             eval.dissipation += dissipation;
         }
         if let Some(d) = per_element {
-            for (d, energy) in d.iter_mut().zip(&self.element_energies) {
-                *d = energy[2];
-            }
+            copy_dissipation(&self.element_energies, d);
         }
         Ok(eval)
     }
@@ -160,9 +158,7 @@ impl CellModel {
             sums[1] += dissipation;
         }
         if let Some(d) = self.element_dissipation.as_deref_mut() {
-            for (d, energy) in d.iter_mut().zip(&self.element_energies) {
-                *d = energy[2];
-            }
+            copy_dissipation(&self.element_energies, d);
         }
         Some(sums)
     }
@@ -191,6 +187,13 @@ impl CellModel {
         for (f, sc) in forces.iter().zip(&self.element_scatter) {
             sc.add(f, None, residual, None);
         }
+    }
+}
+
+/// Each element's dissipation (the third of its energies) into `per_element`.
+fn copy_dissipation(energies: &[[f64; 3]], per_element: &mut [f64]) {
+    for (d, energy) in per_element.iter_mut().zip(energies) {
+        *d = energy[2];
     }
 }
 
