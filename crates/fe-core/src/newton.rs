@@ -33,8 +33,8 @@
 //! residual (and, under a top load, keeps some contact); otherwise, and whenever the next step
 //! is not a chord step, the tangent is assembled at the iterate (a pass of its own after an
 //! accepted chord step) and factorised as in plain Newton. A chord step that itself
-//! contracted 100-fold may be followed by another on the same factorisation. The increment test is the same
-//! (the error left after a full step at the contraction it showed).
+//! contracted 100-fold may be followed by another on the same factorisation. The increment
+//! test is the same (the error left after a full step at the contraction it showed).
 //!
 //! No hidden damping; one `debug` log row per iteration.
 
@@ -275,7 +275,7 @@ pub fn solve(
                 &mut u_trial,
                 &mut r_trial,
                 &mut stats,
-            )? {
+            ) {
                 u.copy_from_slice(&u_trial);
                 std::mem::swap(&mut r, &mut r_trial);
                 step_length = 1.0;
@@ -338,10 +338,7 @@ fn direction(
     for &p in prescribed {
         matrix.constrain(p);
     }
-    rhs.iter_mut().zip(r).for_each(|(b, v)| *b = -v);
-    for &p in prescribed {
-        rhs[p] = 0.0;
-    }
+    newton_rhs(r, prescribed, rhs);
     let t0 = Instant::now();
     solver.factorize(matrix)?;
     let t1 = Instant::now();
@@ -354,6 +351,20 @@ fn direction(
         tracing::debug!(linear_residual = lin, slope, "newton direction");
     }
     Ok(())
+}
+
+/// The Newton right-hand side `−R` with the prescribed unknowns held (zero).
+fn newton_rhs(r: &[f64], prescribed: &[usize], rhs: &mut [f64]) {
+    rhs.iter_mut().zip(r).for_each(|(b, v)| *b = -v);
+    for &p in prescribed {
+        rhs[p] = 0.0;
+    }
+}
+
+/// Whether `trial` opens every contact node of the state `start`, under a top load (module
+/// docs: such a trial is rejected).
+fn loses_contact(force_controlled: bool, start: &Evaluation, trial: &Evaluation) -> bool {
+    force_controlled && start.nodes_in_contact > 0 && trial.nodes_in_contact == 0
 }
 
 /// One chord step from the iterate whose evaluation is `start` (see the module docs).
@@ -381,34 +392,29 @@ impl ChordStep<'_> {
         u_trial: &mut [f64],
         r_trial: &mut [f64],
         stats: &mut Converged,
-    ) -> Result<Option<(Evaluation, f64)>, FeError> {
-        rhs.iter_mut().zip(r).for_each(|(b, v)| *b = -v);
-        for &p in self.prescribed {
-            rhs[p] = 0.0;
-        }
+    ) -> Option<(Evaluation, f64)> {
+        newton_rhs(r, self.prescribed, rhs);
         let t0 = Instant::now();
         let solved = solver.solve(rhs, du);
         stats.solve_seconds += t0.elapsed().as_secs_f64();
         if solved.is_err() {
             // An iterative solver may miss its tolerance on this right-hand side: plain Newton
             // goes on from `u`.
-            return Ok(None);
+            return None;
         }
         for i in 0..u.len() {
             u_trial[i] = u[i] + du[i];
         }
-        let Ok(trial) = system.evaluate(u_trial, r_trial, None, false) else {
-            return Ok(None);
-        };
+        let trial = system.evaluate(u_trial, r_trial, None, false).ok()?;
         let res_trial = masked_norm(r_trial, self.prescribed);
-        let contact_lost = self.force_controlled && self.start.nodes_in_contact > 0 && trial.nodes_in_contact == 0;
+        let contact_lost = loses_contact(self.force_controlled, self.start, &trial);
         let halved = res_trial <= 0.5 * self.residual_norm;
         tracing::debug!(
             residual = res_trial,
             accepted = halved && !contact_lost,
             "newton chord step"
         );
-        Ok((halved && !contact_lost).then_some((trial, res_trial)))
+        (halved && !contact_lost).then_some((trial, res_trial))
     }
 }
 
@@ -451,7 +457,7 @@ impl LineSearchRun<'_> {
                 let res_trial = masked_norm(r_trial, self.prescribed);
                 // Under a top load a state without contact is never nearer the solution, and
                 // its tangent is singular in the cell's vertical motion: halve the step.
-                let contact_lost = self.force_controlled && eval.nodes_in_contact > 0 && trial.nodes_in_contact == 0;
+                let contact_lost = loses_contact(self.force_controlled, eval, &trial);
                 if res_trial.is_finite() && !contact_lost {
                     if best.is_none_or(|(_, b)| res_trial < b) {
                         best = Some((alpha, res_trial));
