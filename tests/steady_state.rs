@@ -4,7 +4,8 @@
 //! * Small strain (`scenes/verification/one_term_full_contact.ron`: one-term rubber,
 //!   E∞ = 10 MPa, E₁ = 90 MPa, sine λ = 100 µm, v = 10 mm/s): in full contact (A = 0.05 µm,
 //!   p̄ = 1 MPa) µ against `(kA)² E*''/(4 p̄)` for ω0τ = 0.3, 1, 3; in partial contact
-//!   (A = 0.2 µm, p̄ = 0.15 MPa) µ and the contact fraction against the spectral solver.
+//!   (A = 0.2 µm, p̄ = 0.15 MPa) µ and the contact fraction against the spectral solver at
+//!   the same three; the energy closure converging like O(h²).
 //! * Finite strain: µ does not depend on the block height (B at 25 °C on the scenes' 55.55 µm
 //!   block and on the study's 500 µm one), the glassy cell closes its energy balance.
 //! * A Coulomb interface (µ_i = 0.3) in full slip against the small-strain estimate.
@@ -72,49 +73,95 @@ fn full_contact_matches_the_closed_form_across_the_transition() {
     }
 }
 
-#[test]
-fn partial_contact_matches_the_spectral_solver() {
-    let set: Vec<String> = [
-        "surface=Sine(wavelength_um: 100.0, amplitude_um: 0.2)",
-        "loading.pressure_mpa=0.15",
-        "mesh.contact_size_um=0.25",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    // The uniform face against the spectral solver; the graded face (the default, fine over
-    // the patch and 3.3 µm columns beyond it) against the uniform one. Measured: graded
-    // µ_force −0.07 % from uniform with 4 457 against 6 951 DOFs.
-    let mut uniform = set.clone();
-    uniform.push("mesh.coarse_size_um=0.25".into());
-    let (mu_f, mu_e, fraction) = steady(ONE_TERM, &uniform);
-    let (graded_mu, _, _) = steady(ONE_TERM, &set);
-    assert!(
-        ((graded_mu - mu_f) / mu_f).abs() < 2e-3,
-        "graded face µ_force {graded_mu:.6e} against the uniform face's {mu_f:.6e}"
-    );
-    let mut spectral_set = set.clone();
+/// The spectral solver's steady state of `set` on the one-term rubber: `(µ, contact fraction)`.
+fn spectral(set: &[String]) -> (f64, f64) {
+    let mut spectral_set = set.to_vec();
     spectral_set.push("estimator=Spectral(points: 8192)".into());
     let mut sc = scene(ONE_TERM, &spectral_set);
     sc.procedure = None;
     let dir = std::env::temp_dir().join(format!("hysfric-steady-spectral-{}", std::process::id()));
     let sp = hysfric::spectral_cmd::run(&sc, 8192, &dir).expect("spectral solve");
     let _ = std::fs::remove_dir_all(&dir);
-    // Measured: µ_force −0.47 %, µ_energy −0.63 % (its closure −0.16 %).
-    for (name, mu, tolerance) in [("µ_force", mu_f, 5e-3), ("µ_energy", mu_e, 1e-2)] {
-        let dev = (mu - sp.mu_spectral) / sp.mu_spectral;
-        assert!(
-            dev.abs() < tolerance,
-            "{name} {mu:.6e} against spectral {:.6e}",
-            sp.mu_spectral
-        );
+    (sp.mu_spectral, sp.contact_fraction)
+}
+
+/// Partial contact (A = 0.2 µm at p̄ = 0.15 MPa: about a third to a half of the period in
+/// contact) of the one-term rubber at ω0τ, with `extra` settings.
+fn partial_contact(omega_tau: f64, extra: &[&str]) -> Vec<String> {
+    let omega0 = 2.0 * std::f64::consts::PI * 1e4 / 100.0;
+    let mut set = vec![
+        "surface=Sine(wavelength_um: 100.0, amplitude_um: 0.2)".to_string(),
+        "loading.pressure_mpa=0.15".into(),
+        "mesh.contact_size_um=0.25".into(),
+        format!("material.prony=[(fraction: 0.9, tau_s: {:e})]", omega_tau / omega0),
+    ];
+    set.extend(extra.iter().map(|s| s.to_string()));
+    set
+}
+
+#[test]
+fn partial_contact_matches_the_spectral_solver_across_the_transition() {
+    // The graded face with 8 layers a level into depth (with the default 4 the deep elements
+    // are a quarter to an eighth of their depth wide, which stiffens the cell: µ_force −0.37, −0.54, −0.50 %
+    // and the contact fraction −0.58, −0.28, −0.29 % at ω0τ = 0.3, 1, 3; 16 layers at
+    // ω0τ = 0.3: −0.06 % and −0.08 %). Measured at 8 layers, ω0τ = 0.3 / 1 / 3: µ_force
+    // −0.19 / −0.27 / −0.25 %, µ_energy −0.19 / −0.39 / −0.37 %, contact fraction
+    // −0.28 / −0.14 / −0.01 %. The half-space's small-strain solution does not depend on the
+    // amplitude at a fixed p̄/(E k A): A = 0.1 and 0.05 µm give the same deviations to 1e−5.
+    for omega_tau in [0.3, 1.0, 3.0] {
+        let (mu_sp, fraction_sp) = spectral(&partial_contact(omega_tau, &[]));
+        let fine = steady(ONE_TERM, &partial_contact(omega_tau, &["mesh.layers_per_level=8"]));
+        for (name, value, exact) in [
+            ("µ_force", fine.0, mu_sp),
+            ("µ_energy", fine.1, mu_sp),
+            ("contact fraction", fine.2, fraction_sp),
+        ] {
+            assert!(
+                ((value - exact) / exact).abs() < 5e-3,
+                "ω0τ = {omega_tau}: {name} {value:.6e} against the spectral solver's {exact:.6e}"
+            );
+        }
+        if omega_tau == 3.0 {
+            // Refining into depth closes on the spectral solver, and the graded face gives
+            // the uniform face's µ (measured: 4 layers −0.50 %, 8 layers −0.25 %; graded
+            // against uniform −0.05 % with 4 355 against 6 951 unknowns).
+            let coarse = steady(ONE_TERM, &partial_contact(omega_tau, &[]));
+            let uniform = steady(ONE_TERM, &partial_contact(omega_tau, &["mesh.coarse_size_um=0.25"]));
+            let (e4, e8) = ((coarse.0 - mu_sp).abs(), (fine.0 - mu_sp).abs());
+            assert!(e8 < 0.7 * e4, "8 layers off by {e8:.3e}, 4 layers by {e4:.3e}");
+            assert!(
+                ((coarse.0 - uniform.0) / uniform.0).abs() < 2e-3,
+                "graded face µ_force {:.6e} against the uniform face's {:.6e}",
+                coarse.0,
+                uniform.0
+            );
+        }
     }
-    let dev = (fraction - sp.contact_fraction) / sp.contact_fraction;
-    assert!(
-        dev.abs() < 5e-3,
-        "contact fraction {fraction} against {}",
-        sp.contact_fraction
-    );
+}
+
+#[test]
+fn the_energy_closure_converges_like_h_squared() {
+    // The full-contact case with the whole mesh refined together (face element, deep columns
+    // and layers a level halved each time). Measured: µ_energy against µ_force −0.41 %,
+    // −0.127 %, −0.034 % (ratios 3.2 and 3.7; at 0.125 µm −0.0088 %, 3.8).
+    let closure = |h: &str, columns: &str, layers: &str| {
+        let set = [
+            format!("mesh.contact_size_um={h}"),
+            format!("mesh.min_columns={columns}"),
+            format!("mesh.layers_per_level={layers}"),
+        ];
+        let (mu_f, mu_e, _) = steady(ONE_TERM, &set);
+        ((mu_e - mu_f) / mu_f).abs()
+    };
+    let errors = [
+        closure("1.0", "8", "2"),
+        closure("0.5", "16", "4"),
+        closure("0.25", "32", "8"),
+    ];
+    for pair in errors.windows(2) {
+        assert!(pair[1] < pair[0] / 3.0, "closure errors {errors:?}: not O(h²)");
+    }
+    assert!(errors[2] < 5e-4, "closure errors {errors:?}");
 }
 
 #[test]
