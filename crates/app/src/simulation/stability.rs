@@ -29,6 +29,20 @@ pub struct Stability {
     pub ratio: Option<f64>,
 }
 
+impl Stability {
+    /// The warning a run prints when `R > 1`.
+    pub fn warning(&self) -> Option<String> {
+        self.ratio.filter(|&r| r > 1.0).map(|r| {
+            format!(
+                "µ falls with speed here (dµ/d ln v = {:.2e}, small-strain estimate) {r:.1} times faster than the \
+                 block's own damping absorbs: this steady state is likely unstable (stick–slip); check it with \
+                 procedure: Transient, or on a shorter block",
+                self.dmu_dlnv
+            )
+        })
+    }
+}
+
 /// The indicator of `scene` at its speed and temperature, for the cell period `period_um`.
 pub fn indicator(scene: &Scene, linear: &LinearViscoelastic, period_um: f64) -> Result<Stability, AppError> {
     let v = scene.loading.speed_mm_s;
@@ -42,12 +56,60 @@ pub fn indicator(scene: &Scene, linear: &LinearViscoelastic, period_um: f64) -> 
     let ratio = (dmu_dlnv < 0.0 && loss > 0.0).then(|| {
         scene.loading.pressure_mpa * dmu_dlnv.abs() * std::f64::consts::TAU * scene.block.height_um / (period_um * loss)
     });
-    if let Some(r) = ratio.filter(|&r| r > 1.0) {
-        tracing::warn!(
-            "µ falls with speed here (dµ/d ln v = {dmu_dlnv:.2e}, small-strain estimate) {r:.1} times faster than the \
-             block's own damping absorbs: this steady state is likely unstable (stick–slip); check it with \
-             procedure: Transient, or on a shorter block"
-        );
+    let stability = Stability { dmu_dlnv, ratio };
+    if let Some(text) = stability.warning() {
+        tracing::warn!("{text}");
     }
-    Ok(Stability { dmu_dlnv, ratio })
+    Ok(stability)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one-term rubber of scenes/verification/one_term_full_contact.ron at ω0τ = 3 (µ falls
+    /// with speed there), on a block `height_um` tall.
+    fn scene(height_um: f64) -> Scene {
+        let tau = 3.0 / (std::f64::consts::TAU * 1e4 / 100.0);
+        let text = format!(
+            "Scene(surface: Sine(wavelength_um: 100.0, amplitude_um: 0.05), \
+             material: Viscoelastic(base: NeoHooke(c10_mpa: 16.666666666666668, bulk_mpa: 20000.0), \
+             prony: [(fraction: 0.9, tau_s: {tau:e})]), block: (height_um: {height_um:e}), \
+             loading: (pressure_mpa: 1.0, speed_mm_s: 10.0), procedure: SteadyState)"
+        );
+        Scene::from_ron(&text, "stability test").expect("scene")
+    }
+
+    #[test]
+    fn the_ratio_is_linear_in_the_block_height_and_past_one_warns() {
+        let short = scene(200.0);
+        let linear = short.material.linear_viscoelastic(None).unwrap();
+        let stable = indicator(&short, &linear, 100.0).unwrap();
+        assert!(stable.dmu_dlnv < 0.0, "µ falls with speed above the loss peak");
+        let r = stable.ratio.expect("falling µ has a ratio");
+        assert!(r > 0.0 && r < 1.0, "a 200 µm block damps it: R = {r:e}");
+        // R is the block's shear compliance against its damping: linear in the height, so a
+        // block 3/R times taller sits at R = 3 (the slope does not depend on the block).
+        let tall = scene(200.0 * 3.0 / r);
+        let unstable = indicator(&tall, &linear, 100.0).unwrap();
+        assert_eq!(unstable.dmu_dlnv, stable.dmu_dlnv);
+        let r_tall = unstable.ratio.unwrap();
+        assert!((r_tall - 3.0).abs() < 1e-9, "R = {r_tall}");
+        assert!(stable.warning().is_none());
+        let text = unstable.warning().expect("R = 3 warns");
+        assert!(
+            text.contains("3.0 times") && text.contains("procedure: Transient"),
+            "{text}"
+        );
+        // Rising µ (below the peak) has no ratio at all.
+        let rising = Scene {
+            loading: crate::scene::Loading {
+                speed_mm_s: 0.1,
+                ..tall.loading.clone()
+            },
+            ..tall.clone()
+        };
+        let s = indicator(&rising, &linear, 100.0).unwrap();
+        assert!(s.dmu_dlnv > 0.0 && s.ratio.is_none(), "{s:?}");
+    }
 }
