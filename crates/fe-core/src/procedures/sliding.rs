@@ -453,7 +453,9 @@ impl<'m, 'o> Sliding<'m, 'o> {
                 friction: true,
                 ..StepLoad::default()
             };
-            let mut prediction = self.predictor.predict(self.model, &self.state.u, ds);
+            let mut prediction =
+                self.predictor
+                    .predict(&self.model.mesh, &self.model.dofs, &self.state.u, ds, self.spacing);
             let mut system = CellStep {
                 model: self.model,
                 state: &mut self.state,
