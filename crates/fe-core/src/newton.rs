@@ -125,6 +125,11 @@ pub struct NewtonSettings {
     /// step reuses the last factorisation and its trial is evaluated without a tangent
     /// (default 0.01; 0: every step factorises the tangent at its own iterate).
     pub chord_contraction: f64,
+    /// A step that the line search shortens below this length ends the solve as not
+    /// converged (default 0: never). For a solve that is only worth finishing from within
+    /// Newton's region of convergence, such as the indentation's direct attempt at the full
+    /// load.
+    pub min_step_length: f64,
 }
 
 /// Which test a Newton step must pass (see the module docs).
@@ -148,6 +153,7 @@ impl Default for NewtonSettings {
             max_line_search: 8,
             line_search: LineSearch::Energy,
             chord_contraction: 0.01,
+            min_step_length: 0.0,
         }
     }
 }
@@ -310,6 +316,13 @@ pub fn solve(
                 increment_norm: inc,
             });
         };
+        if alpha < settings.min_step_length {
+            return Err(FeError::NotConverged {
+                iterations: it + 1,
+                residual_norm: res_trial,
+                increment_norm: alpha * du.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+            });
+        }
         u.copy_from_slice(&u_trial);
         std::mem::swap(&mut r, &mut r_trial);
         step_length = alpha;
@@ -600,6 +613,37 @@ mod tests {
         }
         .unwrap();
         (u[0], c, FACTORISATIONS.with(|n| n.get()))
+    }
+
+    /// `min_step_length`: `atan u = 0` from 3, where the full Newton step overshoots to −9.5 and
+    /// the residual line search takes a quarter of it. With the default the solve converges;
+    /// asked for steps of at least 0.3 it stops after that first, shortened step.
+    #[test]
+    fn a_shortened_step_ends_a_solve_that_asks_for_long_ones() {
+        let run = |min_step_length: f64| {
+            let mut atan = OneUnknown {
+                residual: |u: f64| u.atan(),
+                tangent: |u: f64| 1.0 / (1.0 + u * u),
+            };
+            let settings = NewtonSettings {
+                residual_tolerance: 1e-12,
+                increment_tolerance: 1e-12,
+                min_step_length,
+                ..Default::default()
+            };
+            let mut u = [3.0];
+            let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
+            let result = solve(&mut atan, &mut Scalar(1.0), &mut matrix, &mut u, &[], &settings);
+            (result, u[0])
+        };
+        let (converged, root) = run(0.0);
+        assert!(converged.is_ok() && root.abs() < 1e-12, "{converged:?} at {root}");
+        let (stopped, at) = run(0.3);
+        match stopped {
+            Err(FeError::NotConverged { iterations: 1, .. }) => {}
+            other => panic!("expected a stop after one iteration, got {other:?}"),
+        }
+        assert_eq!(at, 3.0, "the shortened step is not taken");
     }
 
     /// Chord steps: where the last step contracted the residual 100-fold and one more such
