@@ -2,8 +2,8 @@
 //! pressure `p` (total load `P = p·W`).
 //!
 //! 0. **Direct attempt**: the full load from a rigid translation by the estimated depth; if
-//!    Newton converges within a few iterations, none of its steps cut by the line search to a
-//!    quarter or less, that is the answer (else it is dropped at that step).
+//!    Newton converges within a few iterations, none of its steps cut by the line search to an
+//!    eighth or less, that is the answer (else it is dropped at that step).
 //! 1. **Find contact** (displacement control): the top is lowered by a trial depth δ, with the
 //!    whole block translated rigidly as the initial guess; δ is halved while the reaction
 //!    exceeds `P` and doubled while nothing touches. A force-controlled start would be singular:
@@ -21,8 +21,8 @@ use crate::newton::{self, CellStep, Converged, NewtonSettings};
 use crate::sparse::CscMatrix;
 use crate::state::{CellState, StepLoad};
 
-/// The direct attempt ends at a step the line search cuts below this: to a quarter or less.
-const DIRECT_MIN_STEP: f64 = 0.3;
+/// The direct attempt ends at a step the line search cuts below this: to an eighth or less.
+const DIRECT_MIN_STEP: f64 = 0.2;
 
 /// Relative change of the contact multipliers below which the Uzawa loop has settled.
 pub const MULTIPLIER_TOLERANCE: f64 = 1e-3;
@@ -204,8 +204,9 @@ impl Indentation<'_> {
         let mut direct = self.ns;
         direct.max_iterations = settings.direct_attempt_iterations;
         // Worth finishing only from within Newton's region of convergence: a step the line
-        // search cuts to a quarter or less says the start is outside it (the default scene:
-        // the first step was cut to 1/16, and the attempt's 8 iterations took 42 trials).
+        // search cuts to an eighth or less says the start is outside it (the default scene:
+        // the first step was cut to 1/16, and the attempt's 8 iterations took 42 trials; A+B
+        // at −45 °C converges after a first step cut to a quarter).
         direct.min_step_length = DIRECT_MIN_STEP;
         match self.solve(&load, &mut u, &[], &direct) {
             Ok(c) => {
