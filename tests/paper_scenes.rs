@@ -3,9 +3,10 @@
 //! before it became automatic; every other key as shipped): µ_force, µ_energy, the contact
 //! fraction and the penetration against the values committed in
 //! tests/reference/paper_scenes_preview.json (the transient's, or for the cold scenes that run
-//! `procedure: SteadyState` the steady state's). Surfaces A and B run in CI; the A+B scenes
-//! (1–14 minutes each at this resolution) and the glassy B cells at −50 °C (a minute each,
-//! not steady) are `#[ignore]`d: `cargo test --release --test paper_scenes -- --ignored`.
+//! `procedure: SteadyState` the steady state's; the glassy B cells at −50 °C, whose transient
+//! gives up at this mesh, run the steady state at their Table 3 face). Surfaces A and B run
+//! in CI; the A+B scenes (1–8 minutes each at this resolution) are `#[ignore]`d:
+//! `cargo test --release --test paper_scenes -- --ignored`.
 //!
 //! The committed values are a regression record, not a verification reference: they pin what
 //! the code computes, so that a change of any result is a reviewed change of that file. Runs
@@ -109,8 +110,9 @@ paper_scenes! {
     b_150c_storage40 => "B_150C_storage40",
     b_m35c_storage10 => "B_m35C_storage10",
     b_m45c_storage10 => "B_m45C_storage10",
-    #[ignore = "glassy B, not steady in 4 periods at preview resolution: 1 minute"] b_m50c_joint40 => "B_m50C_joint40",
-    #[ignore = "glassy B, not steady in 4 periods at preview resolution: 1 minute"] b_m50c_storage40 => "B_m50C_storage40",
+    // Glassy B: the steady state at its Table 3 face (the record's `preview_extra_reason`).
+    b_m50c_joint40 => "B_m50C_joint40",
+    b_m50c_storage40 => "B_m50C_storage40",
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_25c_joint40 => "AB_25C_joint40",
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_25c_storage40 => "AB_25C_storage40",
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_25c_storage10 => "AB_25C_storage10",
@@ -118,8 +120,8 @@ paper_scenes! {
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_150c_storage40 => "AB_150C_storage40",
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_m35c_storage10 => "AB_m35C_storage10",
     #[ignore = "A+B at preview resolution: 4 minutes"] ab_m45c_storage10 => "AB_m45C_storage10",
-    #[ignore = "A+B at preview resolution: 11–14 minutes"] ab_m50c_joint40 => "AB_m50C_joint40",
-    #[ignore = "A+B at preview resolution: 11–14 minutes"] ab_m50c_storage40 => "AB_m50C_storage40",
+    #[ignore = "A+B at preview resolution: 7–8 minutes"] ab_m50c_joint40 => "AB_m50C_joint40",
+    #[ignore = "A+B at preview resolution: 7–8 minutes"] ab_m50c_storage40 => "AB_m50C_storage40",
 }
 
 /// Every shipped paper scene has a test above and a reference.
