@@ -119,7 +119,7 @@ paper_scenes! {
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_150c_joint40 => "AB_150C_joint40",
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_150c_storage40 => "AB_150C_storage40",
     #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_m35c_storage10 => "AB_m35C_storage10",
-    #[ignore = "A+B at preview resolution: 4 minutes"] ab_m45c_storage10 => "AB_m45C_storage10",
+    #[ignore = "A+B at preview resolution: 1–2 minutes"] ab_m45c_storage10 => "AB_m45C_storage10",
     #[ignore = "A+B at preview resolution: 7–8 minutes"] ab_m50c_joint40 => "AB_m50C_joint40",
     #[ignore = "A+B at preview resolution: 7–8 minutes"] ab_m50c_storage40 => "AB_m50C_storage40",
 }

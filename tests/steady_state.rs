@@ -102,9 +102,9 @@ fn partial_contact(omega_tau: f64, extra: &[&str]) -> Vec<String> {
 #[test]
 fn partial_contact_matches_the_spectral_solver_across_the_transition() {
     // The graded face with 8 layers a level into depth (with the default 4 the deep elements
-    // are a quarter to an eighth of their depth wide, which stiffens the cell: µ_force −0.37, −0.54, −0.50 %
-    // and the contact fraction −0.58, −0.28, −0.29 % at ω0τ = 0.3, 1, 3; 16 layers at
-    // ω0τ = 0.3: −0.06 % and −0.08 %). Measured at 8 layers, ω0τ = 0.3 / 1 / 3: µ_force
+    // are a quarter to an eighth of their depth wide, which stiffens the cell: µ_force −0.37,
+    // −0.54, −0.50 % and the contact fraction −0.58, −0.28, −0.29 % at ω0τ = 0.3, 1, 3; 16
+    // layers at ω0τ = 0.3: −0.06 % and −0.08 %). Measured at 8 layers, ω0τ = 0.3 / 1 / 3: µ_force
     // −0.19 / −0.27 / −0.25 %, µ_energy −0.19 / −0.39 / −0.37 %, contact fraction
     // −0.28 / −0.14 / −0.01 %. The half-space's small-strain solution does not depend on the
     // amplitude at a fixed p̄/(E k A): A = 0.1 and 0.05 µm give the same deviations to 1e−5.
@@ -158,9 +158,9 @@ fn the_energy_closure_converges_like_h_squared() {
         closure("0.5", "16", "4"),
         closure("0.25", "32", "8"),
     ];
-    for pair in errors.windows(2) {
-        assert!(pair[1] < pair[0] / 3.0, "closure errors {errors:?}: not O(h²)");
-    }
+    // At least h^1.58 on the first halving, h^1.8 on the second.
+    assert!(errors[1] < errors[0] / 3.0, "closure errors {errors:?}: not O(h²)");
+    assert!(errors[2] < errors[1] / 3.5, "closure errors {errors:?}: not O(h²)");
     assert!(errors[2] < 5e-4, "closure errors {errors:?}");
 }
 

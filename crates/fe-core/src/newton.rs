@@ -317,10 +317,11 @@ pub fn solve(
             });
         };
         if alpha < settings.min_step_length {
+            // The shortened step is not taken: the error describes the iterate `u` left.
             return Err(FeError::NotConverged {
                 iterations: it + 1,
-                residual_norm: res_trial,
-                increment_norm: alpha * du.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+                residual_norm: res,
+                increment_norm: inc,
             });
         }
         u.copy_from_slice(&u_trial);
@@ -638,9 +639,18 @@ mod tests {
         };
         let (converged, root) = run(0.0);
         assert!(converged.is_ok() && root.abs() < 1e-12, "{converged:?} at {root}");
+        // The first step is cut to a quarter: at least a quarter goes on, more stops.
+        for min_step_length in [0.2, 0.25] {
+            let (quarter, root) = run(min_step_length);
+            assert!(quarter.is_ok() && root.abs() < 1e-12, "{min_step_length}: {quarter:?}");
+        }
         let (stopped, at) = run(0.3);
         match stopped {
-            Err(FeError::NotConverged { iterations: 1, .. }) => {}
+            Err(FeError::NotConverged {
+                iterations: 1,
+                residual_norm,
+                ..
+            }) => assert_eq!(residual_norm, 3.0f64.atan(), "the residual at the iterate left"),
             other => panic!("expected a stop after one iteration, got {other:?}"),
         }
         assert_eq!(at, 3.0, "the shortened step is not taken");

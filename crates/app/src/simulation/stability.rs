@@ -89,7 +89,9 @@ mod tests {
         let r = stable.ratio.expect("falling µ has a ratio");
         assert!(r > 0.0 && r < 1.0, "a 200 µm block damps it: R = {r:e}");
         // R is the block's shear compliance against its damping: linear in the height, so a
-        // block 3/R times taller sits at R = 3 (the slope does not depend on the block).
+        // block 3/R times taller sits at R = 3 (the slope does not depend on the block). That
+        // block is metres tall (R ≈ 1e−4 at 200 µm), far beyond the 100 periods a scene may
+        // have: the test checks the formula and its warning, not a cell one could run.
         let tall = scene(200.0 * 3.0 / r);
         let unstable = indicator(&tall, &linear, 100.0).unwrap();
         assert_eq!(unstable.dmu_dlnv, stable.dmu_dlnv);

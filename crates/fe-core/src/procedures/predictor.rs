@@ -104,7 +104,7 @@ impl Predictor {
     /// also holds the correction of the face row's interpolation, which belongs to that shift
     /// only. So a fractional step does not replace a whole step's record (but it does replace
     /// a fractional one: on a flat Coulomb interface the first, cut-back steps carry the drag
-    /// of the stuck face that the next ones need).
+    /// of the stuck face that the next ones need, when they are shorter than half an element).
     pub(crate) fn record(&mut self, solution: &[f64], translated: &[f64], ds: f64, spacing: f64) {
         let whole = whole_spacings(ds, spacing);
         if whole || !self.record_is_whole {
@@ -156,6 +156,17 @@ mod tests {
             let pr = p.predict(&mesh, &dofs, &u, ds, 1.0);
             assert_eq!(pr.trial, pr.translated, "ds = {ds}");
         }
+        // With a Coulomb interface and a record, no block drag either (that is the first step's).
+        let mut coulomb = Predictor::on_mesh(&mesh, n, true, p.memory());
+        let pr = coulomb.predict(&mesh, &dofs, &u, 1.0, 1.0);
+        assert_eq!(pr.trial, pr.translated);
+        // The first Coulomb step, without a record: the face dragged with the surface.
+        let mut first = Predictor::on_mesh(&mesh, n, true, PredictorMemory::default());
+        let pr = first.predict(&mesh, &dofs, &u, 1.0, 1.0);
+        assert!(
+            pr.trial.iter().zip(&u).any(|(t, v)| (t - v).abs() > 0.5),
+            "the drag of the face"
+        );
         // A quarter element: the translated field plus ds times the translated rate.
         let pr = p.predict(&mesh, &dofs, &u, 0.25, 1.0);
         let mut carried = vec![0.0; n];
