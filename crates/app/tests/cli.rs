@@ -171,14 +171,7 @@ fn bench_passes_times_the_parts_of_a_sliding_step() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    for part in [
-        "assembly with tangent",
-        "assembly without tangent",
-        "energy pass (evaluation)",
-        "energy booking",
-        "numeric factorisation",
-        "solve",
-    ] {
+    for part in hysfric::commands::PASS_PARTS {
         let line = out
             .lines()
             .find(|l| l.contains(part))

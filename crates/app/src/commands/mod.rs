@@ -19,6 +19,7 @@ pub use check::check;
 pub use curves::curves;
 pub use example::example;
 pub use fit::fit;
+pub use passes::PASS_PARTS;
 pub use run::run;
 pub use spectral::spectral;
 pub use sweep::sweep;

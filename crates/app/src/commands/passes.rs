@@ -17,8 +17,8 @@ use crate::error::AppError;
 use crate::simulation::Simulation;
 use crate::wiring;
 
-/// The parts timed, in the order they run each round.
-const PARTS: [&str; 6] = [
+/// The parts timed, in the order they run each round (and the names it prints).
+pub const PASS_PARTS: [&str; 6] = [
     "assembly with tangent",
     "assembly without tangent",
     "energy pass (evaluation)",
@@ -55,10 +55,10 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let n = u.len();
     let (mut r, mut x, mut k) = (vec![0.0; n], vec![0.0; n], model.matrix());
     let rounds = args.repeat.max(3) as usize;
-    let mut times: Vec<Vec<f64>> = vec![Vec::with_capacity(rounds); PARTS.len()];
+    let mut times: Vec<Vec<f64>> = vec![Vec::with_capacity(rounds); PASS_PARTS.len()];
     // One round more than counted: the first warms the caches and the symbolic analysis.
     for round in 0..=rounds {
-        let mut t = [0.0; PARTS.len()];
+        let mut t = [0.0; PASS_PARTS.len()];
         let clock = Instant::now();
         model.evaluate(&mut state, &step, &u, &mut r, Some(&mut k), false)?;
         t[0] = clock.elapsed().as_secs_f64();
@@ -102,7 +102,7 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         rounds,
         rayon::current_num_threads()
     );
-    for (part, m) in PARTS.iter().zip(&medians) {
+    for (part, m) in PASS_PARTS.iter().zip(&medians) {
         if m.is_nan() {
             println!("  {part:<26} not available for this law (the energy pass runs instead)");
         } else {
