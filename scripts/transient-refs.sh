@@ -6,6 +6,8 @@
 # OUT/rows.txt.
 #   scripts/transient-refs.sh BIN OUT < cells.txt      (lines "NAME H DS")
 # THREADS (default: all cores) sets RAYON_NUM_THREADS, e.g. 1 to leave a core free.
+# RAMP (default 0.2) is the acceleration time in s; RAMP=scene keeps the scene's own (the
+# default one-period ramp), for the memory the shorter ramp leaves.
 set -u
 bin=${1:?usage: transient-refs.sh BIN OUT < cells}
 out=${2:?usage: transient-refs.sh BIN OUT < cells}
@@ -17,8 +19,10 @@ while read -r name h ds; do
   [ -z "$name" ] && continue
   dir="$out/$name-$h-$ds"
   start=$(date +%s.%N)
+  ramp=(--set "loading.acceleration_time_s=${RAMP:-0.2}")
+  [ "${RAMP:-0.2}" = scene ] && ramp=()
   RAYON_NUM_THREADS=${THREADS:-$(nproc)} "$bin" -q run "scenes/paper/$name.ron" \
-    --set loading.acceleration_time_s=0.2 --set "mesh.contact_size_um=$h" \
+    "${ramp[@]}" --set "mesh.contact_size_um=$h" \
     --set "loading.slide_increment_um=$ds" --set output.vtk=false --out "$dir" > "$dir.log" 2>&1
   rc=$?
   wall=$(echo "$(date +%s.%N) - $start" | bc)

@@ -17,7 +17,10 @@
 //! 1 µm and λ_min/25, without the half-element steps ([`Targets::with_preset`],
 //! `crate::preset`).
 //!
-//! A value the scene gives is kept (the run still warns when it under-resolves the contact);
+//! A value the scene gives is kept (the run still warns when it under-resolves the contact: a
+//! transient face with fewer than [`FEWEST_ELEMENTS_ACROSS`] elements across the spectral
+//! estimate's narrowest patch at the start, and when its slide fails; a crossing in too few
+//! slide steps at the end);
 //! every run reports which applied and why (`summary.json`: `resolution`, and the `accuracy`
 //! line).
 
@@ -126,7 +129,29 @@ pub struct Resolution {
     pub patches: Option<(usize, Vec<[f64; 2]>)>,
 }
 
+/// Fewer face elements than this across the narrowest contact patch put the contact on one or
+/// two nodes: its µ is not resolved, and a transient's contact set chatters (B at −50 °C on a
+/// 1 µm face, 0.27 µm of contact: the slide gave up after 404 cut-backs).
+pub const FEWEST_ELEMENTS_ACROSS: f64 = 2.0;
+
 impl Resolution {
+    /// What to do when a given face element leaves fewer than [`FEWEST_ELEMENTS_ACROSS`]
+    /// elements across the spectral estimate's narrowest patch (`None` otherwise, and for an
+    /// automatic size).
+    pub fn under_resolved(&self) -> Option<String> {
+        let w = self.narrowest_patch_um?;
+        let across = w / self.contact_size_um;
+        (self.contact_size == Source::Scene && across < FEWEST_ELEMENTS_ACROSS).then(|| {
+            format!(
+                "mesh.contact_size_um = {:.4} µm puts {across:.2} face elements across the narrowest contact \
+                 patch ({w:.4} µm of the spectral estimate): the contact sits on one or two nodes; leave the key \
+                 out for the automatic size, give one below {:.4} µm, or use procedure: SteadyState",
+                self.contact_size_um,
+                w / FEWEST_ELEMENTS_ACROSS
+            )
+        })
+    }
+
     /// The scene with the chosen values written in, so that everything downstream reads them.
     pub fn applied_to(&self, mut scene: Scene) -> Scene {
         scene.mesh.contact_size_um = Some(self.contact_size_um);
@@ -217,11 +242,14 @@ pub fn choose(scene: &Scene, linear: &LinearViscoelastic, surface: &dyn RoughSur
     let given_ds = scene.loading.slide_increment_um;
     let wants_ds = sliding && transient;
     let needs_estimate = sliding && (given_h.is_none() || (wants_ds && given_ds.is_none()));
+    // A transient given both still checks its face against the contact (`under_resolved`).
+    let checks_estimate = wants_ds && given_h.is_some();
     let mut notes = Vec::new();
     let mut patches = None;
-    if needs_estimate {
+    if needs_estimate || checks_estimate {
         match spectral_patches(scene, linear, surface) {
             Ok(p) => patches = Some(p),
+            Err(e) if !needs_estimate => tracing::debug!("the spectral estimate for the resolution check failed: {e}"),
             Err(e) => {
                 tracing::warn!("automatic resolution: the spectral estimate failed ({e}); using the defaults");
                 notes.push(format!("the spectral estimate failed ({e}), so the defaults"));
@@ -422,7 +450,8 @@ mod tests {
         assert_eq!(contact_size_for(&s, a.as_ref(), &[[-18.0, 18.0]]).0, 0.1);
     }
 
-    /// Given values are kept, and the automatic ones are written into the scene run.
+    /// Given values are kept (a given face still checked against the contact), and the automatic
+    /// ones are written into the scene run.
     #[test]
     fn given_values_are_kept_and_choices_applied() {
         let mut s = scene(Procedure::Transient);
@@ -436,7 +465,26 @@ mod tests {
             (Source::Scene, Some(Source::Scene))
         );
         assert_eq!((r.contact_size_um, r.slide_increment_um), (0.5, Some(1.0)));
-        assert!(r.patches.is_none(), "nothing to choose: no spectral estimate");
+        let w = r
+            .narrowest_patch_um
+            .expect("the given face is checked against the contact");
+        assert_eq!(r.under_resolved(), None, "{} elements across", w / 0.5);
+        // A face coarser than half the patch warns, naming the key and the way out.
+        s.mesh.contact_size_um = Some(0.6 * w);
+        let coarse = choose(&s, &linear, surface.as_ref());
+        let hint = coarse.under_resolved().expect("1.7 elements across warn");
+        assert!(
+            hint.contains("mesh.contact_size_um")
+                && hint.contains("1.67 face elements")
+                && hint.contains("SteadyState"),
+            "{hint}"
+        );
+        s.mesh.contact_size_um = Some(0.49 * w);
+        assert_eq!(
+            choose(&s, &linear, surface.as_ref()).under_resolved(),
+            None,
+            "2.04 across"
+        );
         let s = scene(Procedure::Transient);
         let r = choose(&s, &linear, surface.as_ref());
         assert_eq!(r.contact_size, Source::Automatic);

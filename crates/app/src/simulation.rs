@@ -75,6 +75,9 @@ impl Simulation {
         let linear = scene.material.linear_viscoelastic(scene.base_dir.as_deref())?;
         let resolution = crate::resolution::choose(&scene, &linear, surface.as_ref());
         tracing::info!("resolution: {}", resolution.reason);
+        if let Some(hint) = resolution.under_resolved() {
+            tracing::warn!("{hint}");
+        }
         let scene = resolution.applied_to(scene);
         let (law_material, band) = crate::preset::band_material(&scene, surface.as_ref())?;
         let mut resolution = resolution;
@@ -438,7 +441,11 @@ impl Simulation {
                         Err(w) => tracing::warn!("could not keep the partial history: {w}"),
                     }
                 }
-                Err(e.into())
+                // A slide that fails on an unresolved contact says so (the likely cause).
+                match (&e, self.resolution.under_resolved()) {
+                    (fe_core::FeError::SlideFailed { .. }, Some(hint)) => Err(AppError::Failed(format!("{e}; {hint}"))),
+                    _ => Err(e.into()),
+                }
             }
         }
     }
