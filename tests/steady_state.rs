@@ -101,7 +101,7 @@ fn partial_contact(omega_tau: f64, extra: &[&str]) -> Vec<String> {
 
 #[test]
 fn partial_contact_matches_the_spectral_solver_across_the_transition() {
-    // The graded face with 8 layers a level into depth (with the default 4 the deep elements
+    // The graded face with 8 layers a level into depth (the steady state's default; with 4 the deep elements
     // are a quarter to an eighth of their depth wide, which stiffens the cell: µ_force −0.37,
     // −0.54, −0.50 % and the contact fraction −0.58, −0.28, −0.29 % at ω0τ = 0.3, 1, 3; 16
     // layers at ω0τ = 0.3: −0.06 % and −0.08 %). Measured at 8 layers, ω0τ = 0.3 / 1 / 3: µ_force
@@ -110,7 +110,7 @@ fn partial_contact_matches_the_spectral_solver_across_the_transition() {
     // amplitude at a fixed p̄/(E k A): A = 0.1 and 0.05 µm give the same deviations to 1e−5.
     for omega_tau in [0.3, 1.0, 3.0] {
         let (mu_sp, fraction_sp) = spectral(&partial_contact(omega_tau, &[]));
-        let fine = steady(ONE_TERM, &partial_contact(omega_tau, &["mesh.layers_per_level=8"]));
+        let fine = steady(ONE_TERM, &partial_contact(omega_tau, &[]));
         for (name, value, exact) in [
             ("µ_force", fine.0, mu_sp),
             ("µ_energy", fine.1, mu_sp),
@@ -125,8 +125,11 @@ fn partial_contact_matches_the_spectral_solver_across_the_transition() {
             // Refining into depth closes on the spectral solver, and the graded face gives
             // the uniform face's µ (measured: 4 layers −0.50 %, 8 layers −0.25 %; graded
             // against uniform −0.05 % with 4 355 against 6 951 unknowns).
-            let coarse = steady(ONE_TERM, &partial_contact(omega_tau, &[]));
-            let uniform = steady(ONE_TERM, &partial_contact(omega_tau, &["mesh.coarse_size_um=0.25"]));
+            let coarse = steady(ONE_TERM, &partial_contact(omega_tau, &["mesh.layers_per_level=4"]));
+            let uniform = steady(
+                ONE_TERM,
+                &partial_contact(omega_tau, &["mesh.coarse_size_um=0.25", "mesh.layers_per_level=4"]),
+            );
             let (e4, e8) = ((coarse.0 - mu_sp).abs(), (fine.0 - mu_sp).abs());
             assert!(e8 < 0.7 * e4, "8 layers off by {e8:.3e}, 4 layers by {e4:.3e}");
             assert!(
@@ -302,9 +305,14 @@ fn a_cold_cell_converges_on_the_graded_face_and_meets_the_small_strain_estimate(
 #[test]
 fn the_graded_face_gives_the_uniform_faces_mu_with_fewer_unknowns() {
     // A at −50 °C: one 3.8 µm patch on the 100 µm period. Measured: µ_force 0.000848 on both
-    // faces, 3 869 against 7 681 DOFs.
+    // faces, 3 869 against 7 681 DOFs, at 4 layers a level into depth (the face is what this
+    // test compares; at the default 8 the uniform face's 1 000 columns hold 32 993 DOFs).
     let rel = "scenes/paper/A_m50C_joint40.ron";
-    let base = ["procedure=SteadyState".to_string(), "mesh.contact_size_um=0.1".into()];
+    let base = [
+        "procedure=SteadyState".to_string(),
+        "mesh.contact_size_um=0.1".into(),
+        "mesh.layers_per_level=4".into(),
+    ];
     let graded = steady_run(rel, &base);
     let mut set = base.to_vec();
     set.push("mesh.coarse_size_um=0.1".into());

@@ -127,8 +127,13 @@ pub struct Mesh {
     /// is used as is.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact_size_um: Option<f64>,
-    /// Layers of equal elements before the element width doubles with depth (default 4).
-    pub layers_per_level: usize,
+    /// Layers of equal elements before the element width doubles with depth. Absent: 8 under
+    /// `procedure: SteadyState`, whose branches are carried along the element rows and whose
+    /// µ_force the depth grading moves by 0.6–1.3 % from 4 to 8 layers in the cold cells and by
+    /// 0.1–0.2 % from 8 to 16; 4 in the transient, whose µ_force it moves by 1e−5
+    /// (docs/steady-state.md, "The depth grading").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layers_per_level: Option<usize>,
     /// Fewest element columns deep in the block (default 16).
     pub min_columns: usize,
     /// Largest element aspect ratio in the upper block (default 4).
@@ -151,7 +156,22 @@ pub struct Mesh {
     pub face_patches_um: Option<Vec<(f64, f64)>>,
 }
 
+/// Layers a level of the steady state's mesh when the scene gives none.
+pub const STEADY_LAYERS_PER_LEVEL: usize = 8;
+/// Layers a level of the transient's mesh when the scene gives none.
+pub const TRANSIENT_LAYERS_PER_LEVEL: usize = 4;
+
 impl Mesh {
+    /// The layers of equal elements a level: the scene's, else the procedure's default
+    /// ([`STEADY_LAYERS_PER_LEVEL`], [`TRANSIENT_LAYERS_PER_LEVEL`]).
+    pub fn layers_per_level(&self, steady: bool) -> usize {
+        self.layers_per_level.unwrap_or(if steady {
+            STEADY_LAYERS_PER_LEVEL
+        } else {
+            TRANSIENT_LAYERS_PER_LEVEL
+        })
+    }
+
     /// The face element size, µm: the scene's, or the automatic choice once
     /// [`crate::resolution`] has filled it in, else the default
     /// [`crate::resolution::DEFAULT_CONTACT_SIZE_UM`].
@@ -165,7 +185,7 @@ impl Default for Mesh {
     fn default() -> Self {
         Self {
             contact_size_um: None,
-            layers_per_level: 4,
+            layers_per_level: None,
             min_columns: 16,
             max_aspect: 4.0,
             growth: 1.1,

@@ -285,7 +285,7 @@ pub fn mesh_settings(scene: &Scene, period: f64, face: FaceSpacing) -> MeshSetti
         width: period,
         height: scene.block.height_um,
         contact_size: m.contact_size(),
-        layers_per_level: m.layers_per_level,
+        layers_per_level: m.layers_per_level(scene.procedure() == crate::scene::Procedure::SteadyState),
         min_columns: m.min_columns,
         max_aspect: m.max_aspect,
         growth: m.growth,
