@@ -129,9 +129,9 @@ pub struct Mesh {
     pub contact_size_um: Option<f64>,
     /// Layers of equal elements before the element width doubles with depth. Absent: 8 under
     /// `procedure: SteadyState`, whose branches are carried along the element rows and whose
-    /// µ_force the depth grading moves by 0.6–1.3 % from 4 to 8 layers in the cold cells and by
-    /// 0.1–0.2 % from 8 to 16; 4 in the transient, whose µ_force it moves by 1e−5
-    /// (docs/steady-state.md, "The depth grading").
+    /// µ_force the depth grading moves by 0.6–1.7 % from 4 to 8 layers in the cold cells and by
+    /// 0.12–0.47 % from 8 to 16; 4 in the transient, whose µ_force it moves by 1e−5
+    /// (docs/steady-state.md, "The depth grading in the ladders").
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layers_per_level: Option<usize>,
     /// Fewest element columns deep in the block (default 16).
