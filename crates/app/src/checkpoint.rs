@@ -31,7 +31,7 @@ pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"hysfric checkpoint\n";
 const HASH_LEN: usize = 64;
 /// The checkpoint format; another is refused (with what to do).
-pub const FORMAT: u32 = 5;
+pub const FORMAT: u32 = 6;
 
 /// An interrupted transient run.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -14,6 +14,7 @@ pub mod elastic;
 pub mod error;
 pub mod fit_pipeline;
 pub mod hyperelastic;
+pub mod instant_branches;
 pub mod invariants;
 pub mod linear_viscoelastic;
 pub mod master_curve;

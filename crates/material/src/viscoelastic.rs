@@ -37,6 +37,12 @@
 //! or of a stress-only pass at the solution completed by [`Constitutive::book_step`], which
 //! updates the branches from the `S_iso` and strain state that pass wrote). Without a fold for
 //! its time step it updates the branches as the energy pass does.
+//!
+//! Instant branches. A branch with `Δt ≥ 746 τ_i` has relaxed within the step (`e^{−ξ} = 0`
+//! exactly): its stress is `e_i τ_i/Δt ΔS_iso`, and such branches are neither stored nor
+//! looped over but summed through three moments of the spectrum, from the last update's
+//! `ΔS_iso` and time step kept in the history ([`crate::instant_branches`]). The branches are
+//! stored in order of `τ`, the instant ones first, so that a pass reads only the others.
 
 use fe_core::{
     Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, StepEnergies, VolumetricResponse,
@@ -45,6 +51,7 @@ use nalgebra::Matrix2;
 
 use crate::error::MaterialError;
 use crate::hyperelastic::MooneyRivlin;
+use crate::instant_branches::SortedBranches;
 use crate::prony::PronySeries;
 use crate::shift::Shift;
 use crate::volumetric;
@@ -54,19 +61,23 @@ const NS: usize = 4;
 /// Stored for the step work: Green–Lagrange strain 11, 22, 12 (E33 = 0) and the base's
 /// isochoric energy `W_iso`.
 const NE: usize = 4;
-/// The folded decayed branch stress `H = Σ e^{−ξ_i} Q_i` (11, 22, 12, 33) and the time step
-/// it was folded for (−1: none).
-const NF: usize = NS + 1;
-/// A point's history: first what every pass reads (`S_iso`, the strain state, the fold and
-/// its time step: 13 values, two or three cache lines), then the branch stresses `Q_i`, which
-/// a stress-only pass reads only when its time step has no fold (module doc).
+/// A point's history: first what every pass reads (`S_iso`, the strain state, the folded
+/// decayed branch stress `H = Σ e^{−ξ_i} Q_i` (11, 22, 12, 33) and the time step it was folded
+/// for (−1: none): 13 values, two or three cache lines), then the last branch update's
+/// `ΔS_iso` and time step (the instant branches' stress, module doc), then the stored branch
+/// stresses `Q_i` in order of `τ`, which a stress-only pass reads only when its time step has
+/// no fold.
 const STATE_AT: usize = NS;
 /// Offset of the fold `H`.
 const FOLD_AT: usize = NS + NE;
 /// Offset of the fold's time step.
 const FOLD_DT_AT: usize = FOLD_AT + NS;
+/// Offset of the last branch update's `ΔS_iso` (MPa).
+const LAST_DS_AT: usize = FOLD_DT_AT + 1;
+/// Offset of the last branch update's time step (s; 0 before the first).
+const LAST_DT_AT: usize = LAST_DS_AT + NS;
 /// Offset of the first branch stress.
-const BRANCHES_AT: usize = NS + NE + NF;
+const BRANCHES_AT: usize = LAST_DT_AT + 1;
 
 /// The values of branch `i` in a point's history.
 #[inline]
@@ -83,23 +94,27 @@ pub struct Viscoelastic {
     prony: PronySeries,
     shift: Option<Shift>,
     temperature_c: f64,
-    /// `a_T τ_i`, s.
+    /// `a_T τ_i`, s, in the series' order.
     times: Vec<f64>,
-    /// `1/(4 G_i)`, `G_i = e_i G0` (0 for a branch without stiffness), 1/MPa: the branch
-    /// energy's compliance, so that the energy pass multiplies instead of dividing.
-    quarter_compliances: Vec<f64>,
+    /// The branches in order of `a_T τ_i` (the history's), each with `1/(4 G_i)`,
+    /// `G_i = e_i G0` (0 for a branch without stiffness, 1/MPa: the branch energy's
+    /// compliance, so that the energy pass multiplies instead of dividing), and the moments of
+    /// the instant ones.
+    branches: SortedBranches,
     log10_shift: f64,
     /// Per-branch factors for the prepared time step.
     prepared: Option<PreparedStep>,
 }
 
-/// The per-branch factors of one time step (`Viscoelastic::respond`).
+/// The per-branch factors of one time step (`Viscoelastic::respond`), in the history's order.
 #[derive(Debug, Clone, PartialEq)]
 struct PreparedStep {
     dt: f64,
     factors: Vec<BranchFactors>,
     /// `g = e∞ + Σ e_i γ_i`.
     g_alg: f64,
+    /// How many branches are instant at `dt`.
+    instant: usize,
 }
 
 /// `e^{−ξ}`, `γ = (1 − e^{−ξ})/ξ` and `(1 − γ)/ξ` of one branch, `ξ = Δt/τ`.
@@ -184,26 +199,21 @@ impl Viscoelastic {
             None => 0.0,
         };
         let a_t = 10f64.powf(log10_shift);
-        let times = prony.terms().iter().map(|t| a_t * t.tau_s).collect();
+        let times: Vec<f64> = prony.terms().iter().map(|t| a_t * t.tau_s).collect();
         let g0 = 2.0 * (base.c10 + base.c01);
-        let quarter_compliances = prony
-            .terms()
+        let fractions: Vec<f64> = prony.terms().iter().map(|t| t.fraction).collect();
+        let quarter_compliances: Vec<f64> = fractions
             .iter()
-            .map(|t| {
-                if t.fraction > 0.0 {
-                    0.25 / (t.fraction * g0)
-                } else {
-                    0.0
-                }
-            })
+            .map(|&e| if e > 0.0 { 0.25 / (e * g0) } else { 0.0 })
             .collect();
+        let branches = SortedBranches::new(&fractions, &times, &quarter_compliances);
         Ok(Self {
             base,
             prony,
             shift,
             temperature_c,
             times,
-            quarter_compliances,
+            branches,
             log10_shift,
             prepared: None,
         })
@@ -322,6 +332,10 @@ impl Viscoelastic {
     /// Updates the branch stresses `Q_i` into `history_new` and sums `S = e∞ S_iso + Σ Q_i`,
     /// `g = e∞ + Σ e_i γ_i` and (`ENERGIES`) the stored energy and the step's dissipation;
     /// also returns the updated branches' fold `Σ e^{−ξ_i} Q_i⁺` for the same time step.
+    ///
+    /// The branches instant both now and at the last update are summed through their moments;
+    /// the others one by one, a branch instant at the last update with its stress from that
+    /// update's `ΔS_iso`, and only those not instant now are written (module doc).
     #[inline]
     fn update_branches<const ENERGIES: bool>(
         &self,
@@ -330,34 +344,66 @@ impl Viscoelastic {
         history_new: &mut [f64],
         step: &BaseStep,
     ) -> (BranchSums, [f64; NS]) {
+        let b = &self.branches;
         let e_inf = self.prony.relaxed_fraction();
+        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
+        let now = prepared.map_or_else(|| b.instant_count(dt), |p| p.instant);
+        let dt_last = history_old[LAST_DT_AT];
+        let last = b.instant_count(dt_last);
+        let both = now.min(last);
+        let ds_last: [f64; NS] = std::array::from_fn(|k| history_old[LAST_DS_AT + k]);
+        let instant = b.memory_factor(both, dt);
         let mut sums = BranchSums {
-            total: std::array::from_fn(|k| e_inf * step.s_new[k]),
-            g_alg: e_inf,
-            stored: if ENERGIES { e_inf * step.state_new[3] } else { 0.0 },
+            total: std::array::from_fn(|k| e_inf * step.s_new[k] + instant * step.ds[k]),
+            g_alg: prepared.map_or_else(|| self.memory_sum(dt, now, None), |p| p.g_alg),
+            stored: 0.0,
             dissipation: 0.0,
         };
+        if ENERGIES {
+            let w_new = b.stored_energy(both, dt, step.kappa_new, dev_norm2(&step.ds));
+            let w_old = b.stored_energy(both, dt_last, step.kappa_old, dev_norm2(&ds_last));
+            let step_work = b.step_work(both, dt, dt_last, work(&ds_last, &step.de), step.base_work);
+            sums.stored = e_inf * step.state_new[3] + w_new;
+            sums.dissipation = step_work - (w_new - w_old);
+        }
         let mut fold = [0.0; NS];
-        let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
-        for (i, (term, &tau)) in self.prony.terms().iter().zip(&self.times).enumerate() {
-            let e = term.fraction;
-            let q_old = &history_old[branch(i)];
-            let bf = factors_of(prepared, i, dt, tau);
+        for k in both..b.len() {
+            let (e, tau) = (b.fractions[k], b.times[k]);
+            let q_old: [f64; NS] = if k < last {
+                let c = e * gamma(dt_last / tau);
+                std::array::from_fn(|j| c * ds_last[j])
+            } else {
+                std::array::from_fn(|j| history_old[branch(k).start + j])
+            };
+            let bf = factors_of(prepared, k, dt, tau);
             let (decay, gam) = (bf.decay, bf.gamma);
-            let q_new: [f64; NS] = std::array::from_fn(|k| decay * q_old[k] + e * gam * step.ds[k]);
-            history_new[branch(i)].copy_from_slice(&q_new);
+            let q_new: [f64; NS] = std::array::from_fn(|j| decay * q_old[j] + e * gam * step.ds[j]);
+            if k >= now {
+                history_new[branch(k)].copy_from_slice(&q_new);
+            }
             for ((t, h), q) in sums.total.iter_mut().zip(fold.iter_mut()).zip(&q_new) {
                 *t += q;
                 *h += decay * q;
             }
-            sums.g_alg += e * gam;
             if ENERGIES && e > 0.0 {
-                let (w_new, dissipated) = branch_energies(step, e, self.quarter_compliances[i], &bf, q_old, &q_new);
+                let (w_new, dissipated) = branch_energies(step, e, b.quarter_compliances[k], &bf, &q_old, &q_new);
                 sums.stored += w_new;
                 sums.dissipation += dissipated;
             }
         }
+        history_new[LAST_DS_AT..LAST_DT_AT].copy_from_slice(&step.ds);
+        history_new[LAST_DT_AT] = dt;
         (sums, fold)
+    }
+
+    /// `g = e∞ + Σ e_i γ_i` at `dt`, with the first `instant` branches through their moment
+    /// and the others from `factors` (or computed); the same bits on every path.
+    fn memory_sum(&self, dt: f64, instant: usize, factors: Option<&[BranchFactors]>) -> f64 {
+        let b = &self.branches;
+        (instant..b.len()).fold(self.prony.relaxed_fraction() + b.memory_factor(instant, dt), |g, k| {
+            let gam = factors.map_or_else(|| branch_factors(dt, b.times[k]).gamma, |f| f[k].gamma);
+            g + b.fractions[k] * gam
+        })
     }
 }
 
@@ -497,6 +543,7 @@ impl Constitutive for Viscoelastic {
     fn init_history(&self, history: &mut [f64]) {
         history.iter_mut().for_each(|h| *h = 0.0);
         history[FOLD_DT_AT] = NO_FOLD;
+        history[LAST_DT_AT] = 0.0;
     }
 
     fn isochoric(
@@ -521,15 +568,15 @@ impl Constitutive for Viscoelastic {
 
     fn prepare_time_step(&mut self, dt: f64) {
         if self.prepared.as_ref().is_none_or(|p| p.dt != dt) {
-            let factors: Vec<BranchFactors> = self.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
-            // Summed in the branch loop's order, so that both paths give the same bits.
-            let g_alg = self
-                .prony
-                .terms()
-                .iter()
-                .zip(&factors)
-                .fold(self.prony.relaxed_fraction(), |g, (t, f)| g + t.fraction * f.gamma);
-            self.prepared = Some(PreparedStep { dt, factors, g_alg });
+            let factors: Vec<BranchFactors> = self.branches.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
+            let instant = self.branches.instant_count(dt);
+            let g_alg = self.memory_sum(dt, instant, Some(&factors));
+            self.prepared = Some(PreparedStep {
+                dt,
+                factors,
+                g_alg,
+                instant,
+            });
         }
     }
 
@@ -552,12 +599,25 @@ impl Constitutive for Viscoelastic {
         if history[FOLD_DT_AT] == dt {
             return;
         }
+        let b = &self.branches;
         let prepared = self.prepared.as_ref().filter(|p| p.dt == dt);
+        let now = prepared.map_or_else(|| b.instant_count(dt), |p| p.instant);
+        let dt_last = history[LAST_DT_AT];
+        let last = b.instant_count(dt_last);
         let mut fold = [0.0; NS];
-        for (i, &tau) in self.times.iter().enumerate() {
-            let decay = factors_of(prepared, i, dt, tau).decay;
-            let q = &history[branch(i)];
-            fold.iter_mut().zip(q).for_each(|(h, q)| *h += decay * q);
+        for k in now..b.len() {
+            let tau = b.times[k];
+            let decay = factors_of(prepared, k, dt, tau).decay;
+            if k < last {
+                let c = b.fractions[k] * gamma(dt_last / tau);
+                fold.iter_mut()
+                    .enumerate()
+                    .for_each(|(j, h)| *h += decay * (c * history[LAST_DS_AT + j]));
+            } else {
+                fold.iter_mut()
+                    .zip(&history[branch(k)])
+                    .for_each(|(h, q)| *h += decay * q);
+            }
         }
         history[FOLD_AT..FOLD_DT_AT].copy_from_slice(&fold);
         history[FOLD_DT_AT] = dt;

@@ -355,7 +355,7 @@ fn the_folded_history_gives_the_full_update() {
         let mut hn = folded.clone();
         let full = l.isochoric(&f, dt, &folded, &mut hn).unwrap();
         let mut unfolded = folded.clone();
-        *unfolded.last_mut().unwrap() = dt * (1.0 + 1e-12);
+        l.fold_history(dt * (1.0 + 1e-12), &mut unfolded);
         let full_refolded = l.isochoric(&f, dt, &refolded, &mut hn).unwrap();
         for (history, reference) in [(&folded, &full), (&refolded, &full_refolded), (&unfolded, &full)] {
             let mut hs = history.clone();
@@ -398,7 +398,21 @@ fn a_booked_step_is_the_full_update() {
             let booked = l
                 .book_step(dt, &old, &mut booked_history)
                 .expect("the law books its steps");
-            assert_eq!(booked_history, full_history, "dt {dt}, folded at {fold_dt}: history");
+            // The instant branches' slots are written by neither (their stress is kept as the
+            // update's ΔS_iso), so the buffers may differ there; as states they are one: every
+            // later step from them, at this time step or another, gives the same bits.
+            for next_dt in [dt, 1e-3 * dt, 1e3 * dt] {
+                let g = Matrix2::new(1.25, 0.2, -0.1, 0.9);
+                let (mut a, mut b) = (booked_history.clone(), full_history.clone());
+                let from_booked = l.isochoric(&g, next_dt, &booked_history, &mut a).unwrap();
+                let from_full = l.isochoric(&g, next_dt, &full_history, &mut b).unwrap();
+                assert_eq!(
+                    from_booked.stress, from_full.stress,
+                    "dt {dt}, folded at {fold_dt}, next {next_dt}"
+                );
+                assert_eq!(from_booked.dissipation, from_full.dissipation);
+                assert_eq!(from_booked.stored_energy, from_full.stored_energy);
+            }
             assert_eq!(booked.stored, full.stored_energy, "dt {dt}: stored energy");
             assert_eq!(booked.dissipation, full.dissipation, "dt {dt}: dissipation");
             assert!(booked.dissipation != 0.0 && booked.stored > 0.0);
@@ -407,6 +421,124 @@ fn a_booked_step_is_the_full_update() {
     // An elastic law has nothing to book.
     let elastic = MooneyRivlin::new(8.0, 2.0, 2e3).unwrap();
     assert_eq!(elastic.book_step(1.0, &[], &mut []), None);
+}
+
+/// The per-branch update of the module doc, written out: Simo's `Q_i⁺ = e^{−ξ} Q_i + e_i γ ΔS_iso`
+/// for every branch, `S = e∞ S_iso + Σ Q_i`, `P = F S`, the stored energy
+/// `e∞ W_iso + Σ κ |dev Q_i|²/(4 G_i)` and the step work `γ Q_i : ΔE + 2 e_i (1 − γ)/ξ ∫ ΔS_iso : dE`.
+struct BranchByBranch {
+    q: Vec<[f64; 4]>,
+    s_iso: [f64; 4],
+    state: [f64; 4],
+}
+
+impl BranchByBranch {
+    /// One step to `f` after `dt`: `(P, stored energy, dissipation)`.
+    fn step(&mut self, l: &Viscoelastic, f: &Matrix2<f64>, dt: f64) -> (Matrix2<f64>, f64, f64) {
+        let (base, s33) = l.base().response_with_out_of_plane(f).unwrap();
+        let s2 = f.try_inverse().unwrap() * base.stress;
+        let s_new = [s2[(0, 0)], s2[(1, 1)], 0.5 * (s2[(0, 1)] + s2[(1, 0)]), s33];
+        let c = f.transpose() * f;
+        let state_new = [
+            0.5 * (c[(0, 0)] - 1.0),
+            0.5 * (c[(1, 1)] - 1.0),
+            0.5 * c[(0, 1)],
+            base.stored_energy,
+        ];
+        let g0 = l.instantaneous_shear_modulus();
+        let dev2 = |s: &[f64; 4]| {
+            let m = (s[0] + s[1] + s[3]) / 3.0;
+            (s[0] - m).powi(2) + (s[1] - m).powi(2) + (s[3] - m).powi(2) + 2.0 * s[2] * s[2]
+        };
+        let kappa = |s: &[f64; 4], w: f64| {
+            if dev2(s) > (1e-6 * g0).powi(2) {
+                4.0 * g0 * w / dev2(s)
+            } else {
+                1.0
+            }
+        };
+        let work = |s: &[f64; 4], e: &[f64; 3]| s[0] * e[0] + s[1] * e[1] + 2.0 * s[2] * e[2];
+        let de = [0, 1, 2].map(|k| state_new[k] - self.state[k]);
+        let base_work = state_new[3] - self.state[3] - work(&self.s_iso, &de);
+        let (k_old, k_new) = (kappa(&self.s_iso, self.state[3]), kappa(&s_new, state_new[3]));
+        let e_inf = l.prony().relaxed_fraction();
+        let (mut total, mut stored, mut dissipation) = (s_new.map(|v| e_inf * v), e_inf * state_new[3], 0.0);
+        for ((term, &tau), q) in l.prony().terms().iter().zip(l.relaxation_times()).zip(&mut self.q) {
+            let (e, xi) = (term.fraction, dt / tau);
+            let gamma = if xi < 1e-8 {
+                1.0 - 0.5 * xi
+            } else {
+                -(-xi).exp_m1() / xi
+            };
+            let ramp = if xi < 1e-3 {
+                0.5 - xi / 6.0 + xi * xi / 24.0
+            } else {
+                (xi + (-xi).exp_m1()) / (xi * xi)
+            };
+            let q_new: [f64; 4] = std::array::from_fn(|k| (-xi).exp() * q[k] + e * gamma * (s_new[k] - self.s_iso[k]));
+            let g_i = e * g0;
+            let (w_old, w_new) = (k_old * dev2(q) / (4.0 * g_i), k_new * dev2(&q_new) / (4.0 * g_i));
+            dissipation += gamma * work(q, &de) + 2.0 * e * ramp * base_work - (w_new - w_old);
+            stored += w_new;
+            total.iter_mut().zip(&q_new).for_each(|(t, q)| *t += q);
+            *q = q_new;
+        }
+        (self.s_iso, self.state) = (s_new, state_new);
+        (
+            f * Matrix2::new(total[0], total[2], total[2], total[1]),
+            stored,
+            dissipation,
+        )
+    }
+}
+
+/// Branches that relax within a step (`Δt ≥ 746 τ`, decay exactly 0) are summed through the
+/// spectrum's moments and not stored (`material::instant_branches`): on 40 terms over 24 decades
+/// along a path whose time step jumps between 1e−9 and 1e6 s, so that up to 34 branches turn
+/// instant and back, the stress, the stored energy and the dissipation are the branch-by-branch
+/// update's to 1e−12, from the energy pass and from a stress-only pass on a history refolded
+/// for the next time step.
+#[test]
+fn instant_branches_are_the_branch_by_branch_update() {
+    let mut l = law(&spectrum(40, 24.0), 2e3);
+    let dts = [1e-9, 1.0, 1e-6, 1e3, 0.0, 1e-3, 1e6, 1e-9, 10.0, 10.0, 1e-4, 1e2];
+    let mut reference = BranchByBranch {
+        q: vec![[0.0; 4]; 40],
+        s_iso: [0.0; 4],
+        state: [0.0; 4],
+    };
+    let (mut h, mut hn) = (vec![0.0; l.history_len()], vec![0.0; l.history_len()]);
+    l.init_history(&mut h);
+    l.init_history(&mut hn);
+    for (k, &dt) in dts.iter().enumerate() {
+        let t = 0.3 * (k as f64 + 1.0).sin();
+        let f = Matrix2::new(1.0 + 0.4 * t, 0.5 * t.cos(), -0.1 * t, 1.0 / (1.0 + 0.4 * t) + 0.05);
+        let (p, stored, dissipation) = reference.step(&l, &f, dt);
+        l.prepare_time_step(dt);
+        // A stress-only pass from the history refolded for this step.
+        let mut refolded = h.clone();
+        l.fold_history(dt, &mut refolded);
+        let mut scratch = hn.clone();
+        let fast = l.isochoric_stress(&f, dt, &refolded, &mut scratch).unwrap();
+        let full = l.isochoric(&f, dt, &h, &mut hn).unwrap();
+        let scale = p.abs().max();
+        for (name, got) in [("energy pass", full.stress), ("stress-only pass", fast.stress)] {
+            assert!(
+                (got - p).abs().max() <= 1e-12 * scale,
+                "step {k}, dt {dt}: {name} {got} against {p}"
+            );
+        }
+        assert!(
+            (full.stored_energy - stored).abs() <= 1e-12 * stored.abs(),
+            "step {k}: stored"
+        );
+        assert!(
+            (full.dissipation - dissipation).abs() <= 1e-12 * stored.abs().max(dissipation.abs()),
+            "step {k}, dt {dt}: dissipation {} against {dissipation}",
+            full.dissipation
+        );
+        std::mem::swap(&mut h, &mut hn);
+    }
 }
 
 /// Stress power `P : ΔF` over the steps `from..to` (trapezoid) and the dissipation booked there.
