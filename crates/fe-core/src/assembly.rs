@@ -8,6 +8,7 @@ use crate::assembly_plan::{AssemblyPlan, BLOCK};
 use crate::element::{q4_element_with, stress_forces, Request};
 use crate::error::FeError;
 use crate::model::{CellModel, Evaluation};
+use crate::prefetch::HistoryAhead;
 use crate::scatter::Scatter;
 use crate::sparse::CscMatrix;
 use crate::state::CellState;
@@ -48,6 +49,8 @@ impl CellModel {
         let n_elements = self.geometry.len();
         let blocks = &mut self.blocks[..n_elements * BLOCK];
         let shapes = &self.geometry;
+        // The next element's points, for the prefetch of what every pass reads of them.
+        let ahead = HistoryAhead::of(state, hl);
         let failure = scatters
             .par_iter()
             .zip(state.history_committed.par_chunks_mut(slot))
@@ -57,6 +60,7 @@ impl CellModel {
             .enumerate()
             .map(|(e, ((((sc, h_old), h_new), block), energy))| {
                 let el = shapes.of(e);
+                ahead.prefetch(e + 1);
                 if !energies && hl > 0 {
                     h_old[..hl].chunks_mut(hl / 4).for_each(|h| law.fold_history(dt, h));
                 }
@@ -127,6 +131,7 @@ impl CellModel {
         }
         let law = self.law.as_ref();
         let shapes = &self.geometry;
+        let ahead = HistoryAhead::of(state, hl);
         let booked = state
             .history_committed
             .par_chunks(slot)
@@ -134,6 +139,7 @@ impl CellModel {
             .zip(self.element_energies.par_iter_mut())
             .enumerate()
             .map(|(e, ((h_old, h_new), energy))| {
+                ahead.prefetch(e + 1);
                 let det = &shapes.of(e).det;
                 let (mut stored, mut dissipation) = (0.0, 0.0);
                 for (gp, &weight) in det.iter().enumerate() {

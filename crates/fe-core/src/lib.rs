@@ -37,6 +37,7 @@ pub mod linear_solver;
 pub mod mesh;
 pub mod model;
 pub mod newton;
+mod prefetch;
 pub mod procedures;
 pub mod rough_surface;
 mod scatter;
