@@ -494,10 +494,10 @@ impl BranchByBranch {
 
 /// Branches that relax within a step (`Δt ≥ 746 τ`, decay exactly 0) are summed through the
 /// spectrum's moments and not stored (`material::instant_branches`): on 40 terms over 24 decades
-/// along a path whose time step jumps between 1e−9 and 1e6 s, so that up to 34 branches turn
-/// instant and back, the stress, the stored energy and the dissipation are the branch-by-branch
-/// update's to 1e−12, from the energy pass and from a stress-only pass on a history refolded
-/// for the next time step.
+/// along a path whose time step jumps between 0, 1e−9 and 1e6 s (0 to 25 branches instant at a
+/// step, branches turning instant and back), the stress, the stored energy and the dissipation
+/// are the branch-by-branch update's to 1e−12, from the energy pass and from a stress-only pass
+/// on a history refolded for the next time step.
 #[test]
 fn instant_branches_are_the_branch_by_branch_update() {
     let mut l = law(&spectrum(40, 24.0), 2e3);
