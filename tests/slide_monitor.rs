@@ -21,10 +21,25 @@ use fe_core::sparse::CscMatrix;
 use fe_core::{CellState, Constitutive, FeError, LinearSolver, SolverError};
 use postproc::friction::ForceEstimator;
 
-/// A viscoelastic cell (λ = 20 µm, 20 µm high, two Prony terms) indented to 0.5 MPa on a
+/// The common two-term rubber with a third, fast branch (τ = 1e−8 s) that relaxes within every
+/// slide step (Δt ≥ 746 τ: an instant branch, which the law does not store), so that the
+/// resumed and the uninterrupted states are compared with instant branches in them.
+fn rubber() -> material::Viscoelastic {
+    use material::prony::{PronySeries, PronyTerm};
+    let terms = [(0.6, 1e-3), (0.2, 1e-1), (0.1, 1e-8)].map(|(fraction, tau_s)| PronyTerm { fraction, tau_s });
+    material::Viscoelastic::new(
+        material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
+        PronySeries::new(&terms).unwrap(),
+        None,
+        25.0,
+    )
+    .unwrap()
+}
+
+/// A viscoelastic cell (λ = 20 µm, 20 µm high, three Prony terms) indented to 0.5 MPa on a
 /// sine of amplitude 0.5 µm, with a Coulomb interface of friction `mu` (0: frictionless).
 fn indented(mu: f64) -> (CellModel, CellState) {
-    let law = common::two_term_rubber();
+    let law = rubber();
     let lambda = 20.0;
     let mesh = CellMesh::build(&MeshSettings::new(lambda, 20.0, 0.5)).unwrap();
     let stiffness = contact::default_stiffness(10.0, law.plane_strain_modulus(), 0.5);

@@ -1,16 +1,18 @@
 //! Cache-line prefetch of the element passes' history reads: a hint, with no effect on results.
 //!
 //! A Gauss point's history starts with what every pass reads (for the viscoelastic law 13
-//! values: `S_iso`, the strain state and the folded branch stress), and the points lie a whole
-//! history apart (1.4 kB, 22 cache lines, for 40 Prony terms), so a stress-only pass reads two
-//! lines of every 22 and waits for each: on the default scene 72 % of the samples of the fold
-//! check, the pass's first read of a point, were that load. Each pass asks for the next element's
-//! lines, committed and trial, while it computes the current one.
+//! values: `S_iso`, the strain state and the folded branch stress; the booking also reads the
+//! next 5), and the points lie a whole history apart (1.4 kB, 22 cache lines, for 40 Prony
+//! terms), so a stress-only pass reads two or three lines of every 22 and waits for each: on the
+//! default scene 72 % of the samples of the fold check, the pass's first read of a point, were
+//! that load. Each pass asks for the next element's lines, committed and trial, while it
+//! computes the current one.
 
 use crate::state::CellState;
 
-/// The cache lines asked for at the start of each point's history (and of its trial).
-const LINES: usize = 2;
+/// The bytes asked for at the start of each point's history (and of its trial): 18 values,
+/// which a point that does not start on a cache line spreads over three lines.
+const HOT_BYTES: usize = 8 * 18;
 
 /// Where the next elements' histories are: the two buffers' addresses and their layout.
 #[derive(Debug, Clone, Copy)]
@@ -37,8 +39,8 @@ impl HistoryAhead {
         }
     }
 
-    /// Asks for the first lines of element `e`'s four points, committed and trial (nothing past
-    /// the buffers' ends, nothing without a history).
+    /// Asks for the lines of the first 18 values of element `e`'s four points, committed and
+    /// trial (nothing past the buffers' ends, nothing without a history).
     #[inline]
     pub(crate) fn prefetch(&self, e: usize) {
         if self.point_bytes == 0 || (e + 1) * self.element_bytes > self.len_bytes {
@@ -46,9 +48,9 @@ impl HistoryAhead {
         }
         for p in 0..4 {
             let at = e * self.element_bytes + p * self.point_bytes;
-            for line in 0..LINES {
-                prefetch(self.committed + at + 64 * line);
-                prefetch(self.trial + at + 64 * line);
+            for offset in [0, 64, HOT_BYTES - 1] {
+                prefetch(self.committed + at + offset);
+                prefetch(self.trial + at + offset);
             }
         }
     }

@@ -29,11 +29,11 @@ pub const INSTANT_XI: f64 = 746.0;
 #[derive(Debug, Clone, PartialEq)]
 pub struct SortedBranches {
     /// Energy fractions `e_i`.
-    pub fractions: Vec<f64>,
+    fractions: Vec<f64>,
     /// Relaxation times `τ_i`, s, increasing.
-    pub times: Vec<f64>,
+    times: Vec<f64>,
     /// `1/(4 G_i)`, 1/MPa (0 for a branch without stiffness).
-    pub quarter_compliances: Vec<f64>,
+    quarter_compliances: Vec<f64>,
     /// `Σ_{j<k} e_j τ_j` (s), `k = 0..=n`.
     e_tau: Vec<f64>,
     /// `Σ_{j<k} e_j τ_j²` (s²).
@@ -41,7 +41,7 @@ pub struct SortedBranches {
     /// `Σ_{j<k} e_j² τ_j²/(4 G_j)` (s²/MPa).
     energy_moment: Vec<f64>,
     /// `order[k]`: the spectrum's index of the `k`-th branch by `τ`.
-    pub order: Vec<usize>,
+    order: Vec<usize>,
 }
 
 impl SortedBranches {
@@ -70,6 +70,31 @@ impl SortedBranches {
             energy_moment,
             order,
         }
+    }
+
+    /// The energy fraction `e` of the `k`-th branch by `τ`.
+    pub fn fraction(&self, k: usize) -> f64 {
+        self.fractions[k]
+    }
+
+    /// The relaxation time `τ` (s) of the `k`-th branch by `τ`.
+    pub fn time(&self, k: usize) -> f64 {
+        self.times[k]
+    }
+
+    /// The relaxation times (s), increasing.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// `1/(4 G)` (1/MPa) of the `k`-th branch by `τ`.
+    pub fn quarter_compliance(&self, k: usize) -> f64 {
+        self.quarter_compliances[k]
+    }
+
+    /// The spectrum's index of each branch in `τ`'s order.
+    pub fn order(&self) -> &[usize] {
+        &self.order
     }
 
     /// Number of branches.
@@ -149,8 +174,8 @@ mod tests {
     fn the_moments_are_the_branch_sums() {
         let (e, tau, qc) = ([0.2, 0.3, 0.1], [3e-6, 1e-6, 2e-6], [0.5, 2.0, 4.0]);
         let b = SortedBranches::new(&e, &tau, &qc);
-        assert_eq!(b.order, vec![1, 2, 0]);
-        assert_eq!(b.times, vec![1e-6, 2e-6, 3e-6]);
+        assert_eq!(b.order(), &[1, 2, 0]);
+        assert_eq!(b.times(), &[1e-6, 2e-6, 3e-6]);
         let (dt, dt_prev, kappa, dev2, old_work, base_work) = (0.01, 0.02, 0.9, 3.0, 0.7, -0.4);
         let m = 2;
         let picked = [1usize, 2];

@@ -30,7 +30,7 @@
 //! Folded history. Within a step the decayed branch stresses are fixed, so the Newton
 //! iterations need only their sum: `S = e∞ S_iso⁺ + H + (g − e∞)(S_iso⁺ − S_iso)` with
 //! `H = Σ e^{−ξ_i} Q_i` (Simo 1987, §4). The energy pass, which books the converged state,
-//! updates every branch and also folds `H` for its own time step into the history, and
+//! updates every stored branch and also folds `H` for its own time step into the history, and
 //! [`Constitutive::fold_history`] refolds a committed history for another time step once per
 //! step; a stress-only pass at the folded time step then costs O(1) instead of O(n) per point
 //! and leaves the branches unwritten (a procedure commits only the history of an energy pass,
@@ -42,7 +42,9 @@
 //! exactly): its stress is `e_i τ_i/Δt ΔS_iso`, and such branches are neither stored nor
 //! looped over but summed through three moments of the spectrum, from the last update's
 //! `ΔS_iso` and time step kept in the history ([`crate::instant_branches`]). The branches are
-//! stored in order of `τ`, the instant ones first, so that a pass reads only the others.
+//! stored in order of `τ`, the instant ones first, so that a pass reads only the others; their
+//! slots are held at zero, so that a history is the same bits whichever buffer it was written
+//! into (a checkpoint, a resumed run and an uninterrupted one compare equal).
 
 use fe_core::{
     Constitutive, ConstitutiveError, IsochoricResponse, Kinematics, MaxwellBranches, StepEnergies, VolumetricResponse,
@@ -352,9 +354,9 @@ impl Viscoelastic {
         let last = b.instant_count(dt_last);
         let both = now.min(last);
         let ds_last: [f64; NS] = std::array::from_fn(|k| history_old[LAST_DS_AT + k]);
-        let instant = b.memory_factor(both, dt);
+        let instant_memory = b.memory_factor(both, dt);
         let mut sums = BranchSums {
-            total: std::array::from_fn(|k| e_inf * step.s_new[k] + instant * step.ds[k]),
+            total: std::array::from_fn(|k| e_inf * step.s_new[k] + instant_memory * step.ds[k]),
             g_alg: prepared.map_or_else(|| self.memory_sum(dt, now, None), |p| p.g_alg),
             stored: 0.0,
             dissipation: 0.0,
@@ -368,7 +370,7 @@ impl Viscoelastic {
         }
         let mut fold = [0.0; NS];
         for k in both..b.len() {
-            let (e, tau) = (b.fractions[k], b.times[k]);
+            let (e, tau) = (b.fraction(k), b.time(k));
             let q_old: [f64; NS] = if k < last {
                 let c = e * gamma(dt_last / tau);
                 std::array::from_fn(|j| c * ds_last[j])
@@ -386,10 +388,16 @@ impl Viscoelastic {
                 *h += decay * q;
             }
             if ENERGIES && e > 0.0 {
-                let (w_new, dissipated) = branch_energies(step, e, b.quarter_compliances[k], &bf, &q_old, &q_new);
+                let (w_new, dissipated) = branch_energies(step, e, b.quarter_compliance(k), &bf, &q_old, &q_new);
                 sums.stored += w_new;
                 sums.dissipation += dissipated;
             }
+        }
+        // The slots instant at this buffer's own last update are zero already; those instant
+        // now and stored then are cleared, so that every instant slot is zero.
+        let zero_from = b.instant_count(history_new[LAST_DT_AT]);
+        if zero_from < now {
+            history_new[branch(zero_from).start..branch(now).start].fill(0.0);
         }
         history_new[LAST_DS_AT..LAST_DT_AT].copy_from_slice(&step.ds);
         history_new[LAST_DT_AT] = dt;
@@ -401,8 +409,8 @@ impl Viscoelastic {
     fn memory_sum(&self, dt: f64, instant: usize, factors: Option<&[BranchFactors]>) -> f64 {
         let b = &self.branches;
         (instant..b.len()).fold(self.prony.relaxed_fraction() + b.memory_factor(instant, dt), |g, k| {
-            let gam = factors.map_or_else(|| branch_factors(dt, b.times[k]).gamma, |f| f[k].gamma);
-            g + b.fractions[k] * gam
+            let gam = factors.map_or_else(|| branch_factors(dt, b.time(k)).gamma, |f| f[k].gamma);
+            g + b.fraction(k) * gam
         })
     }
 }
@@ -568,7 +576,12 @@ impl Constitutive for Viscoelastic {
 
     fn prepare_time_step(&mut self, dt: f64) {
         if self.prepared.as_ref().is_none_or(|p| p.dt != dt) {
-            let factors: Vec<BranchFactors> = self.branches.times.iter().map(|&tau| branch_factors(dt, tau)).collect();
+            let factors: Vec<BranchFactors> = self
+                .branches
+                .times()
+                .iter()
+                .map(|&tau| branch_factors(dt, tau))
+                .collect();
             let instant = self.branches.instant_count(dt);
             let g_alg = self.memory_sum(dt, instant, Some(&factors));
             self.prepared = Some(PreparedStep {
@@ -606,10 +619,10 @@ impl Constitutive for Viscoelastic {
         let last = b.instant_count(dt_last);
         let mut fold = [0.0; NS];
         for k in now..b.len() {
-            let tau = b.times[k];
+            let tau = b.time(k);
             let decay = factors_of(prepared, k, dt, tau).decay;
             if k < last {
-                let c = b.fractions[k] * gamma(dt_last / tau);
+                let c = b.fraction(k) * gamma(dt_last / tau);
                 fold.iter_mut()
                     .enumerate()
                     .for_each(|(j, h)| *h += decay * (c * history[LAST_DS_AT + j]));

@@ -398,21 +398,7 @@ fn a_booked_step_is_the_full_update() {
             let booked = l
                 .book_step(dt, &old, &mut booked_history)
                 .expect("the law books its steps");
-            // The instant branches' slots are written by neither (their stress is kept as the
-            // update's ΔS_iso), so the buffers may differ there; as states they are one: every
-            // later step from them, at this time step or another, gives the same bits.
-            for next_dt in [dt, 1e-3 * dt, 1e3 * dt] {
-                let g = Matrix2::new(1.25, 0.2, -0.1, 0.9);
-                let (mut a, mut b) = (booked_history.clone(), full_history.clone());
-                let from_booked = l.isochoric(&g, next_dt, &booked_history, &mut a).unwrap();
-                let from_full = l.isochoric(&g, next_dt, &full_history, &mut b).unwrap();
-                assert_eq!(
-                    from_booked.stress, from_full.stress,
-                    "dt {dt}, folded at {fold_dt}, next {next_dt}"
-                );
-                assert_eq!(from_booked.dissipation, from_full.dissipation);
-                assert_eq!(from_booked.stored_energy, from_full.stored_energy);
-            }
+            assert_eq!(booked_history, full_history, "dt {dt}, folded at {fold_dt}: history");
             assert_eq!(booked.stored, full.stored_energy, "dt {dt}: stored energy");
             assert_eq!(booked.dissipation, full.dissipation, "dt {dt}: dissipation");
             assert!(booked.dissipation != 0.0 && booked.stored > 0.0);
@@ -497,10 +483,15 @@ impl BranchByBranch {
 /// along a path whose time step jumps between 0, 1e−9 and 1e6 s (0 to 25 branches instant at a
 /// step, branches turning instant and back), the stress, the stored energy and the dissipation
 /// are the branch-by-branch update's to 1e−12, from the energy pass and from a stress-only pass
-/// on a history refolded for the next time step.
+/// on a history refolded for the next time step, the terms given out of `τ`'s order; the
+/// history written is the same bits in a stale buffer as in a fresh one.
 #[test]
 fn instant_branches_are_the_branch_by_branch_update() {
-    let mut l = law(&spectrum(40, 24.0), 2e3);
+    // Out of τ's order, which the law sorts its branches into.
+    let mut terms = spectrum(40, 24.0);
+    terms.reverse();
+    terms.swap(3, 29);
+    let mut l = law(&terms, 2e3);
     let dts = [1e-9, 1.0, 1e-6, 1e3, 0.0, 1e-3, 1e6, 1e-9, 10.0, 10.0, 1e-4, 1e2];
     let mut reference = BranchByBranch {
         q: vec![[0.0; 4]; 40],
@@ -521,6 +512,14 @@ fn instant_branches_are_the_branch_by_branch_update() {
         let mut scratch = hn.clone();
         let fast = l.isochoric_stress(&f, dt, &refolded, &mut scratch).unwrap();
         let full = l.isochoric(&f, dt, &h, &mut hn).unwrap();
+        // The same state whichever buffer it is written into (the instant slots held at zero).
+        let mut fresh = vec![0.0; l.history_len()];
+        l.init_history(&mut fresh);
+        l.isochoric(&f, dt, &h, &mut fresh).unwrap();
+        assert_eq!(
+            hn, fresh,
+            "step {k}, dt {dt}: the history depends on the buffer written into"
+        );
         let scale = p.abs().max();
         for (name, got) in [("energy pass", full.stress), ("stress-only pass", fast.stress)] {
             assert!(
