@@ -36,6 +36,14 @@
 //! contracted 100-fold may be followed by another on the same factorisation. The increment
 //! test is the same (the error left after a full step at the contraction it showed).
 //!
+//! The last trial without its tangent. A full step whose residual, extrapolated at the last
+//! step's quadratic rate (`‖R_k‖³/‖R_{k−1}‖²`), would be a tenth of the tolerance most likely
+//! ends the solve, and its trial's tangent would never be used: its full-length trial is
+//! evaluated without the tangent (a stress-only pass, about 0.6 of one with the tangent on the
+//! default scene). Should it not end the solve, the tangent is assembled at that iterate as after
+//! a chord step (or a chord step taken from it). The iterates are the same bits either way,
+//! since the residual does not depend on whether the tangent was assembled with it.
+//!
 //! No hidden damping; one `debug` log row per iteration.
 
 use std::time::Instant;
@@ -130,6 +138,9 @@ pub struct NewtonSettings {
     /// Newton's region of convergence, such as the indentation's direct attempt at the full
     /// load.
     pub min_step_length: f64,
+    /// Evaluate without its tangent the full-step trial of a step that most likely ends the
+    /// solve (see the module docs; default true). The iterates are the same either way.
+    pub tangent_free_last_trial: bool,
 }
 
 /// Which test a Newton step must pass (see the module docs).
@@ -154,6 +165,7 @@ impl Default for NewtonSettings {
             line_search: LineSearch::Energy,
             chord_contraction: 0.01,
             min_step_length: 0.0,
+            tangent_free_last_trial: true,
         }
     }
 }
@@ -166,6 +178,9 @@ pub struct Converged {
     pub iterations: usize,
     /// Of these, chord steps: solves with the factorisation of an earlier iterate's tangent.
     pub chord_iterations: usize,
+    /// Full steps whose trial was evaluated without its tangent, since it most likely ended
+    /// the solve (module docs).
+    pub tangent_free_trials: usize,
     /// Final residual norm, µm·MPa.
     pub residual_norm: f64,
     /// Energies and forces at the solution.
@@ -295,8 +310,8 @@ pub fn solve(
             }
         }
         if !tangent_at_u {
+            tracing::debug!("newton tangent assembled at the iterate");
             eval = system.evaluate(u, &mut r, Some(matrix), false)?;
-            tangent_at_u = true;
         }
         direction(solver, matrix, &r, prescribed, &mut du, &mut rhs, &mut stats)?;
         factorised = true;
@@ -307,8 +322,11 @@ pub fn solve(
             force_controlled,
             start: &eval,
             residual_norm: res,
+            last_trial: settings.tangent_free_last_trial
+                && ends_the_solve(res, res_before, step_length, settings.residual_tolerance),
         };
-        let Some((alpha, trial, res_trial)) = search.run(system, matrix, u, &du, &r, &mut u_trial, &mut r_trial)?
+        let Some((alpha, trial, res_trial, with_tangent)) =
+            search.run(system, matrix, u, &du, &r, &mut u_trial, &mut r_trial)?
         else {
             return Err(FeError::NotConverged {
                 iterations: it + 1,
@@ -331,12 +349,21 @@ pub fn solve(
         eval = trial;
         res_before = res;
         res = res_trial;
+        tangent_at_u = with_tangent;
+        stats.tangent_free_trials += usize::from(!with_tangent);
     }
     Err(FeError::NotConverged {
         iterations: settings.max_iterations,
         residual_norm: res,
         increment_norm: inc,
     })
+}
+
+/// Whether a full step from a residual `res` after `res_before` (and a last step of length
+/// `step_length`) most likely ends the solve: the last step's quadratic rate,
+/// `res (res/res_before)²`, brings it to a tenth of the tolerance (module docs).
+fn ends_the_solve(res: f64, res_before: f64, step_length: f64, tolerance: f64) -> bool {
+    step_length == 1.0 && res < res_before && res * (res / res_before).powi(2) <= 0.1 * tolerance
 }
 
 /// The Newton direction `K du = −R` (prescribed unknowns held), timed into `stats`.
@@ -440,14 +467,17 @@ struct LineSearchRun<'a> {
     force_controlled: bool,
     start: &'a Evaluation,
     residual_norm: f64,
+    /// The full step most likely ends the solve: its trial is evaluated without the tangent.
+    last_trial: bool,
 }
 
 impl LineSearchRun<'_> {
     /// Halves the step along `du` from `u` until a trial passes (see the module docs); each
     /// trial is assembled with its tangent into `matrix`, so the accepted one needs no second
-    /// assembly. Without a passing trial, the one with the smallest residual is taken; `None`
-    /// when no trial could be evaluated at all. Leaves the accepted trial in `u_trial` and its
-    /// residual in `r_trial`.
+    /// assembly, except a `last_trial`'s full step. Without a passing trial, the one with the
+    /// smallest residual is taken; `None` when no trial could be evaluated at all. Leaves the
+    /// accepted trial in `u_trial` and its residual in `r_trial`, and says whether `matrix`
+    /// holds its tangent.
     #[allow(clippy::too_many_arguments)]
     fn run(
         &self,
@@ -458,7 +488,7 @@ impl LineSearchRun<'_> {
         r: &[f64],
         u_trial: &mut [f64],
         r_trial: &mut [f64],
-    ) -> Result<Option<(f64, Evaluation, f64)>, FeError> {
+    ) -> Result<Option<(f64, Evaluation, f64, bool)>, FeError> {
         let (settings, res, eval) = (self.settings, self.residual_norm, self.start);
         let slope: f64 = r.iter().zip(du).map(|(a, b)| a * b).sum();
         let mut alpha = 1.0;
@@ -467,7 +497,15 @@ impl LineSearchRun<'_> {
             for i in 0..u.len() {
                 u_trial[i] = u[i] + alpha * du[i];
             }
-            if let Ok(trial) = system.evaluate(u_trial, r_trial, Some(matrix), false) {
+            let mut with_tangent = !(ls == 0 && self.last_trial);
+            let tangent = if with_tangent { Some(&mut *matrix) } else { None };
+            let mut evaluated = system.evaluate(u_trial, r_trial, tangent, false);
+            if evaluated.is_err() && !with_tangent {
+                // Not a reason to shorten the step: the trial is taken as every other one.
+                with_tangent = true;
+                evaluated = system.evaluate(u_trial, r_trial, Some(&mut *matrix), false);
+            }
+            if let Ok(trial) = evaluated {
                 let res_trial = masked_norm(r_trial, self.prescribed);
                 // Under a top load a state without contact is never nearer the solution, and
                 // its tangent is singular in the cell's vertical motion: halve the step.
@@ -488,7 +526,7 @@ impl LineSearchRun<'_> {
                         }
                     };
                     if accept {
-                        return Ok(Some((alpha, trial, res_trial)));
+                        return Ok(Some((alpha, trial, res_trial, with_tangent)));
                     }
                 }
             }
@@ -502,7 +540,7 @@ impl LineSearchRun<'_> {
             u_trial[i] = u[i] + alpha * du[i];
         }
         let trial = system.evaluate(u_trial, r_trial, Some(matrix), false)?;
-        Ok(Some((alpha, trial, masked_norm(r_trial, self.prescribed))))
+        Ok(Some((alpha, trial, masked_norm(r_trial, self.prescribed), true)))
     }
 }
 
@@ -687,6 +725,66 @@ mod tests {
         let (u_fallback, c_fallback, f_fallback) = cubic(&chord, true);
         assert_eq!((u_fallback, c_fallback.chord_iterations), (u_plain, 0));
         assert_eq!((c_fallback.iterations, f_fallback), (c_plain.iterations, f_plain));
+    }
+
+    /// The last trial without its tangent: on the cubic (full steps, chord steps off) the
+    /// solve ends at the same iterate, to the bit, after the same iterations and
+    /// factorisations, and assembles one tangent fewer: the last trial's, which it would not
+    /// have used.
+    #[test]
+    fn the_last_trial_is_evaluated_without_its_tangent() {
+        struct Counting<S>(S, usize);
+        impl<S: NonlinearSystem> NonlinearSystem for Counting<S> {
+            fn evaluate(
+                &mut self,
+                u: &[f64],
+                residual: &mut [f64],
+                tangent: Option<&mut CscMatrix>,
+                energies: bool,
+            ) -> Result<Evaluation, FeError> {
+                self.1 += usize::from(tangent.is_some());
+                self.0.evaluate(u, residual, tangent, energies)
+            }
+            fn has_potential(&self) -> bool {
+                false
+            }
+            fn force_controlled(&self, _prescribed: &[usize]) -> bool {
+                false
+            }
+        }
+        let run = |tangent_free_last_trial: bool| {
+            let settings = NewtonSettings {
+                residual_tolerance: 1e-6,
+                increment_tolerance: 1e-9,
+                line_search: LineSearch::None,
+                chord_contraction: 0.0,
+                tangent_free_last_trial,
+                ..NewtonSettings::default()
+            };
+            let mut system = Counting(
+                OneUnknown {
+                    residual: |u: f64| u + 0.5 * u.powi(3) - 1.5,
+                    tangent: |u: f64| 1.0 + 1.5 * u * u,
+                },
+                0,
+            );
+            let mut u = [3.0];
+            let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
+            FACTORISATIONS.with(|n| n.set(0));
+            let c = solve(&mut system, &mut Scalar(1.0), &mut matrix, &mut u, &[], &settings).unwrap();
+            (u[0], c, FACTORISATIONS.with(|n| n.get()), system.1)
+        };
+        let (u_plain, c_plain, f_plain, tangents_plain) = run(false);
+        let (u, c, f, tangents) = run(true);
+        assert_eq!(u, u_plain, "the iterate, to the bit");
+        assert_eq!((c.iterations, f), (c_plain.iterations, f_plain));
+        assert_eq!((c_plain.tangent_free_trials, c.tangent_free_trials), (0, 1));
+        assert_eq!(
+            tangents,
+            tangents_plain - 1,
+            "{tangents} tangents against {tangents_plain}"
+        );
+        assert_eq!(tangents_plain, c_plain.iterations + 1);
     }
 
     /// A chord step accepted short of the tolerance is followed by a Newton step at the tangent

@@ -475,6 +475,7 @@ impl<'m, 'o> Sliding<'m, 'o> {
                         slid = self.slid + ds,
                         ds,
                         iterations = c.iterations,
+                        tangent_free = c.tangent_free_trials,
                         attempts,
                         stages,
                         fx = c.evaluation.contact_force[0],
