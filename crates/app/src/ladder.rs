@@ -139,9 +139,15 @@ pub fn rungs(h: f64, ds: f64, block_um: f64, period_um: f64) -> Vec<Rung> {
             ],
         ),
         rung(
-            "newton_1e-5",
-            "Newton tolerance 1e-5 (Fast's)".into(),
-            vec![acc.clone(), "numerics.relative_tolerance=1e-5".into()],
+            &format!("newton_{:e}", crate::preset::FAST_RELATIVE_TOLERANCE),
+            format!("Newton tolerance {:e} (Fast's)", crate::preset::FAST_RELATIVE_TOLERANCE),
+            vec![
+                acc.clone(),
+                format!(
+                    "numerics.relative_tolerance={:e}",
+                    crate::preset::FAST_RELATIVE_TOLERANCE
+                ),
+            ],
         ),
         rung(
             "steady_0.02",

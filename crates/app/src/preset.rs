@@ -15,7 +15,7 @@
 //! | half-element steps on a contact of < 32 nodes | yes | yes | no |
 //! | Prony terms outside the run's band folded (margin) | no | 1000 | 100 |
 //! | block height (`block.height_um`) | 500 µm | 500 µm | min(500 µm, 2 periods) |
-//! | Newton tolerance (`numerics.relative_tolerance`) | 1e−7 | 1e−7 | 1e−5 |
+//! | Newton tolerance (`numerics.relative_tolerance`) | 1e−7 | 1e−7 | 1e−3 |
 //! | steady test (`loading.steady_tolerance`) | 0.005 | 0.005 | 0.02 |
 //!
 //! The block: the contact's fields decay like `exp(−2πy/λ)` (3e−6 at two periods), so the height beyond
@@ -31,7 +31,7 @@ use crate::scene::Scene;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Preset {
     /// Within 5 % of the ladder's finest rung in µ_force (measured: 1.3–3.1 %), and quicker
-    /// than `Accurate`: 18× (side by side) on surface A at 25 °C, 9.2–9.5× on B at 25 °C, 64× on
+    /// than `Accurate`: 18× (side by side) on surface A at 25 °C, 9.5–10.8× on B at 25 °C, 64× on
     /// A at −35 °C in the ladder (docs/presets.md).
     Fast,
     /// Within 1 % of the ladder's finest rung in µ_force (measured: 0.30–0.68 %).
@@ -83,6 +83,12 @@ pub const ACCURATE_BAND_MARGIN: f64 = 1000.0;
 /// The band fold's margin under `Fast` (about 0.1 % on a cycle's dissipation).
 pub const FAST_BAND_MARGIN: f64 = 100.0;
 
+/// The Newton residual tolerance under `Fast`, relative to the load. The increment test
+/// (an error left of 1e−5 of an element) still holds each step. Measured against 1e−5 on
+/// `Fast`'s three ladder cells: µ_force within 2e−4, and B at 25 °C takes 22 % fewer Newton
+/// iterations (docs/presets.md).
+pub const FAST_RELATIVE_TOLERANCE: f64 = 1e-3;
+
 /// Fills the keys `preset` sets that the scene does not give (`given(path)`: whether the
 /// scene or an override gave that key).
 pub fn fill(scene: &mut Scene, given: impl Fn(&str) -> bool) -> Result<(), AppError> {
@@ -91,7 +97,7 @@ pub fn fill(scene: &mut Scene, given: impl Fn(&str) -> bool) -> Result<(), AppEr
     };
     if preset == Preset::Fast {
         if !given("numerics.relative_tolerance") {
-            scene.numerics.relative_tolerance = 1e-5;
+            scene.numerics.relative_tolerance = FAST_RELATIVE_TOLERANCE;
         }
         if !given("loading.steady_tolerance") {
             scene.loading.steady_tolerance = 0.02;
@@ -175,7 +181,7 @@ mod tests {
         assert_eq!(plain.preset, None);
         let fast = default_with(&["preset=Fast"]);
         assert_eq!(fast.preset, Some(Preset::Fast));
-        assert_eq!(fast.numerics.relative_tolerance, 1e-5);
+        assert_eq!(fast.numerics.relative_tolerance, FAST_RELATIVE_TOLERANCE);
         assert_eq!(fast.loading.steady_tolerance, 0.02);
         assert_eq!(fast.block.height_um, 200.0, "two periods of surface A");
         // Given keys are kept, from the text or from --set.
