@@ -372,8 +372,7 @@ impl Viscoelastic {
         for k in both..b.len() {
             let (e, tau) = (b.fraction(k), b.time(k));
             let q_old: [f64; NS] = if k < last {
-                let c = e * gamma(dt_last / tau);
-                std::array::from_fn(|j| c * ds_last[j])
+                instant_stress(e, tau, dt_last, &ds_last)
             } else {
                 std::array::from_fn(|j| history_old[branch(k).start + j])
             };
@@ -413,6 +412,15 @@ impl Viscoelastic {
             g + b.fraction(k) * gam
         })
     }
+}
+
+/// The stress (MPa) of a branch `(e, τ)` that was instant at the last update, after `dt_last`
+/// (s) with the base's increment `ds_last`: `e γ(Δt_last/τ) ΔS_iso,last`, as that update
+/// computed it (module doc).
+#[inline]
+fn instant_stress(e: f64, tau: f64, dt_last: f64, ds_last: &[f64; NS]) -> [f64; NS] {
+    let c = e * gamma(dt_last / tau);
+    std::array::from_fn(|j| c * ds_last[j])
 }
 
 /// The branch sums of a stress-only pass from the fold `h = Σ e^{−ξ_i} Q_i` of the committed
@@ -618,19 +626,16 @@ impl Constitutive for Viscoelastic {
         let dt_last = history[LAST_DT_AT];
         let last = b.instant_count(dt_last);
         let mut fold = [0.0; NS];
+        let ds_last: [f64; NS] = std::array::from_fn(|k| history[LAST_DS_AT + k]);
         for k in now..b.len() {
             let tau = b.time(k);
             let decay = factors_of(prepared, k, dt, tau).decay;
-            if k < last {
-                let c = b.fraction(k) * gamma(dt_last / tau);
-                fold.iter_mut()
-                    .enumerate()
-                    .for_each(|(j, h)| *h += decay * (c * history[LAST_DS_AT + j]));
+            let q: [f64; NS] = if k < last {
+                instant_stress(b.fraction(k), tau, dt_last, &ds_last)
             } else {
-                fold.iter_mut()
-                    .zip(&history[branch(k)])
-                    .for_each(|(h, q)| *h += decay * q);
-            }
+                std::array::from_fn(|j| history[branch(k).start + j])
+            };
+            fold.iter_mut().zip(&q).for_each(|(h, q)| *h += decay * q);
         }
         history[FOLD_AT..FOLD_DT_AT].copy_from_slice(&fold);
         history[FOLD_DT_AT] = dt;
