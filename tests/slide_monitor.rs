@@ -25,15 +25,7 @@ use postproc::friction::ForceEstimator;
 /// slide step (Δt ≥ 746 τ: an instant branch, which the law does not store), so that the
 /// resumed and the uninterrupted states are compared with instant branches in them.
 fn rubber() -> material::Viscoelastic {
-    use material::prony::{PronySeries, PronyTerm};
-    let terms = [(0.6, 1e-3), (0.2, 1e-1), (0.1, 1e-8)].map(|(fraction, tau_s)| PronyTerm { fraction, tau_s });
-    material::Viscoelastic::new(
-        material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
-        PronySeries::new(&terms).unwrap(),
-        None,
-        25.0,
-    )
-    .unwrap()
+    common::rubber(&[(0.6, 1e-3), (0.2, 1e-1), (0.1, 1e-8)])
 }
 
 /// A viscoelastic cell (λ = 20 µm, 20 µm high, three Prony terms) indented to 0.5 MPa on a

@@ -234,17 +234,17 @@ pub fn slip_work_mu(r: &RunResult, surface: &dyn fe_core::RoughSurface, mu_inter
 /// A two-term Mooney–Rivlin rubber (c10 = 4, c01 = 1, K = 5000 MPa; 60 % relaxing in 1 ms,
 /// 20 % in 0.1 s) at 25 °C.
 pub fn two_term_rubber() -> material::Viscoelastic {
+    rubber(&[(0.6, 1e-3), (0.2, 1e-1)])
+}
+
+/// The two-term rubber's base (Mooney-Rivlin 4 + 1 MPa, K = 5000 MPa) at 25 °C, no shift, with
+/// the Prony terms `(fraction, tau_s)`.
+pub fn rubber(terms: &[(f64, f64)]) -> material::Viscoelastic {
     use material::prony::{PronySeries, PronyTerm};
-    let terms = [
-        PronyTerm {
-            fraction: 0.6,
-            tau_s: 1e-3,
-        },
-        PronyTerm {
-            fraction: 0.2,
-            tau_s: 1e-1,
-        },
-    ];
+    let terms: Vec<PronyTerm> = terms
+        .iter()
+        .map(|&(fraction, tau_s)| PronyTerm { fraction, tau_s })
+        .collect();
     material::Viscoelastic::new(
         material::MooneyRivlin::new(4.0, 1.0, 5000.0).unwrap(),
         PronySeries::new(&terms).unwrap(),

@@ -600,57 +600,60 @@ mod tests {
     thread_local! {
         /// Factorisations by [`Scalar`] on this thread.
         static FACTORISATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+        /// Evaluations with a tangent by [`Observed`] on this thread.
+        static TANGENTS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+
+    /// A system whose evaluations with a tangent are counted in [`TANGENTS`], and whose
+    /// evaluations without one (a chord or last trial's) fail with `stress_only_fails`.
+    struct Observed<S> {
+        inner: S,
+        stress_only_fails: bool,
+    }
+
+    impl<S: NonlinearSystem> NonlinearSystem for Observed<S> {
+        fn evaluate(
+            &mut self,
+            u: &[f64],
+            residual: &mut [f64],
+            tangent: Option<&mut CscMatrix>,
+            energies: bool,
+        ) -> Result<Evaluation, FeError> {
+            if tangent.is_some() {
+                TANGENTS.with(|n| n.set(n.get() + 1));
+            } else if self.stress_only_fails && !energies {
+                return Err(FeError::NotConverged {
+                    iterations: 0,
+                    residual_norm: f64::NAN,
+                    increment_norm: f64::NAN,
+                });
+            }
+            self.inner.evaluate(u, residual, tangent, energies)
+        }
+        fn has_potential(&self) -> bool {
+            false
+        }
+        fn force_controlled(&self, _prescribed: &[usize]) -> bool {
+            false
+        }
     }
 
     /// `u + u³/2 = 3/2` (root 1) from 3 with full steps under `settings`: the solution, the
-    /// solve's statistics and the factorisations it took. With `stress_only_fails`, every
-    /// evaluation without a tangent (a chord trial's) fails.
+    /// solve's statistics and the factorisations it took (its tangents in [`TANGENTS`]). With
+    /// `stress_only_fails`, every evaluation without a tangent (a chord trial's) fails.
     fn cubic(settings: &NewtonSettings, stress_only_fails: bool) -> (f64, Converged, usize) {
-        struct Failing<S>(S);
-        impl<S: NonlinearSystem> NonlinearSystem for Failing<S> {
-            fn evaluate(
-                &mut self,
-                u: &[f64],
-                residual: &mut [f64],
-                tangent: Option<&mut CscMatrix>,
-                energies: bool,
-            ) -> Result<Evaluation, FeError> {
-                if tangent.is_none() && !energies {
-                    return Err(FeError::NotConverged {
-                        iterations: 0,
-                        residual_norm: f64::NAN,
-                        increment_norm: f64::NAN,
-                    });
-                }
-                self.0.evaluate(u, residual, tangent, energies)
-            }
-            fn has_potential(&self) -> bool {
-                false
-            }
-            fn force_controlled(&self, _prescribed: &[usize]) -> bool {
-                false
-            }
-        }
-        let mut cubic = OneUnknown {
-            residual: |u: f64| u + 0.5 * u.powi(3) - 1.5,
-            tangent: |u: f64| 1.0 + 1.5 * u * u,
+        let mut cubic = Observed {
+            inner: OneUnknown {
+                residual: |u: f64| u + 0.5 * u.powi(3) - 1.5,
+                tangent: |u: f64| 1.0 + 1.5 * u * u,
+            },
+            stress_only_fails,
         };
         let mut u = [3.0];
         let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
         FACTORISATIONS.with(|n| n.set(0));
-        let c = if stress_only_fails {
-            solve(
-                &mut Failing(cubic),
-                &mut Scalar(1.0),
-                &mut matrix,
-                &mut u,
-                &[],
-                settings,
-            )
-        } else {
-            solve(&mut cubic, &mut Scalar(1.0), &mut matrix, &mut u, &[], settings)
-        }
-        .unwrap();
+        TANGENTS.with(|n| n.set(0));
+        let c = solve(&mut cubic, &mut Scalar(1.0), &mut matrix, &mut u, &[], settings).unwrap();
         (u[0], c, FACTORISATIONS.with(|n| n.get()))
     }
 
@@ -733,25 +736,6 @@ mod tests {
     /// have used.
     #[test]
     fn the_last_trial_is_evaluated_without_its_tangent() {
-        struct Counting<S>(S, usize);
-        impl<S: NonlinearSystem> NonlinearSystem for Counting<S> {
-            fn evaluate(
-                &mut self,
-                u: &[f64],
-                residual: &mut [f64],
-                tangent: Option<&mut CscMatrix>,
-                energies: bool,
-            ) -> Result<Evaluation, FeError> {
-                self.1 += usize::from(tangent.is_some());
-                self.0.evaluate(u, residual, tangent, energies)
-            }
-            fn has_potential(&self) -> bool {
-                false
-            }
-            fn force_controlled(&self, _prescribed: &[usize]) -> bool {
-                false
-            }
-        }
         let run = |tangent_free_last_trial: bool| {
             let settings = NewtonSettings {
                 residual_tolerance: 1e-6,
@@ -761,18 +745,8 @@ mod tests {
                 tangent_free_last_trial,
                 ..NewtonSettings::default()
             };
-            let mut system = Counting(
-                OneUnknown {
-                    residual: |u: f64| u + 0.5 * u.powi(3) - 1.5,
-                    tangent: |u: f64| 1.0 + 1.5 * u * u,
-                },
-                0,
-            );
-            let mut u = [3.0];
-            let mut matrix = CscMatrix::from_pattern(1, &[(0, 0)]);
-            FACTORISATIONS.with(|n| n.set(0));
-            let c = solve(&mut system, &mut Scalar(1.0), &mut matrix, &mut u, &[], &settings).unwrap();
-            (u[0], c, FACTORISATIONS.with(|n| n.get()), system.1)
+            let (u, c, factorisations) = cubic(&settings, false);
+            (u, c, factorisations, TANGENTS.with(|n| n.get()))
         };
         let (u_plain, c_plain, f_plain, tangents_plain) = run(false);
         let (u, c, f, tangents) = run(true);
