@@ -40,8 +40,6 @@ pub struct SortedBranches {
     e_tau2: Vec<f64>,
     /// `Σ_{j<k} e_j² τ_j²/(4 G_j)` (s²/MPa).
     energy_moment: Vec<f64>,
-    /// `order[k]`: the spectrum's index of the `k`-th branch by `τ`.
-    order: Vec<usize>,
 }
 
 impl SortedBranches {
@@ -68,7 +66,6 @@ impl SortedBranches {
             e_tau,
             e_tau2,
             energy_moment,
-            order,
         }
     }
 
@@ -90,11 +87,6 @@ impl SortedBranches {
     /// `1/(4 G)` (1/MPa) of the `k`-th branch by `τ`.
     pub fn quarter_compliance(&self, k: usize) -> f64 {
         self.quarter_compliances[k]
-    }
-
-    /// The spectrum's index of each branch in `τ`'s order.
-    pub fn order(&self) -> &[usize] {
-        &self.order
     }
 
     /// Number of branches.
@@ -174,8 +166,10 @@ mod tests {
     fn the_moments_are_the_branch_sums() {
         let (e, tau, qc) = ([0.2, 0.3, 0.1], [3e-6, 1e-6, 2e-6], [0.5, 2.0, 4.0]);
         let b = SortedBranches::new(&e, &tau, &qc);
-        assert_eq!(b.order(), &[1, 2, 0]);
         assert_eq!(b.times(), &[1e-6, 2e-6, 3e-6]);
+        // Every branch's values move with it: the input's order 1, 2, 0.
+        assert_eq!([0, 1, 2].map(|k| b.fraction(k)), [0.3, 0.1, 0.2]);
+        assert_eq!([0, 1, 2].map(|k| b.quarter_compliance(k)), [2.0, 4.0, 0.5]);
         let (dt, dt_prev, kappa, dev2, old_work, base_work) = (0.01, 0.02, 0.9, 3.0, 0.7, -0.4);
         let m = 2;
         let picked = [1usize, 2];
