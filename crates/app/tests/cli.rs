@@ -185,6 +185,14 @@ fn bench_passes_times_the_parts_of_a_sliding_step() {
         assert!(ms > 0.0 && ms.is_finite(), "{line}");
     }
     assert!(!out.contains("not available"), "{out}");
+    // The run's factor (two-way on this mesh) solves as the whole one does, to round-off.
+    let off: f64 = out
+        .split("whole LDLᵀ's by ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no agreement in {out}"));
+    assert!(off < 1e-10, "{out}");
     let o = hysfric(
         &[
             "bench",

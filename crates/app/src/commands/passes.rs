@@ -5,12 +5,15 @@
 //! tangent (a Newton iteration's trial), one without (a chord step's trial), the energy pass
 //! it replaced and the booking of the energies that replaces it, a numeric factorisation and a
 //! solve. Interleaving them makes their ratios hold while the machine's speed drifts; the
-//! medians are printed in milliseconds and in factorisations.
+//! medians are printed in milliseconds and in factorisations. The factorisation and the solve
+//! are also timed with the whole (one-thread) LDLᵀ beside the run's own, which may be the
+//! two-way one (`fe_core::solvers::FaerLdlt::with_positions`), and the two solutions are
+//! compared.
 
 use std::time::Instant;
 
 use fe_core::indentation::indent;
-use fe_core::StepLoad;
+use fe_core::{LinearSolver, StepLoad};
 
 use crate::cli::BenchArgs;
 use crate::error::AppError;
@@ -18,13 +21,15 @@ use crate::simulation::Simulation;
 use crate::wiring;
 
 /// The parts timed, in the order they run each round (and the names it prints).
-pub const PASS_PARTS: [&str; 6] = [
+pub const PASS_PARTS: [&str; 8] = [
     "assembly with tangent",
     "assembly without tangent",
     "energy pass (evaluation)",
     "energy booking",
     "numeric factorisation",
     "solve",
+    "whole LDLᵀ factorisation",
+    "whole LDLᵀ solve",
 ];
 
 pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
@@ -54,6 +59,8 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let u = state.u.clone();
     let n = u.len();
     let (mut r, mut x, mut k) = (vec![0.0; n], vec![0.0; n], model.matrix());
+    let mut whole = fe_core::solvers::FaerLdlt::whole();
+    let mut x_whole: Vec<f64> = vec![0.0; n];
     let rounds = args.repeat.max(3) as usize;
     let mut times: Vec<Vec<f64>> = vec![Vec::with_capacity(rounds); PASS_PARTS.len()];
     // One round more than counted: the first warms the caches and the symbolic analysis.
@@ -82,6 +89,12 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         let clock = Instant::now();
         solver.solve(&r, &mut x).map_err(fe_core::FeError::from)?;
         t[5] = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        whole.factorize(&k).map_err(fe_core::FeError::from)?;
+        t[6] = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        whole.solve(&r, &mut x_whole).map_err(fe_core::FeError::from)?;
+        t[7] = clock.elapsed().as_secs_f64();
         if round > 0 {
             times.iter_mut().zip(t).for_each(|(v, t)| v.push(t));
         }
@@ -94,13 +107,18 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         })
         .collect();
     let factorisation = medians[4];
+    let scale = x_whole.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let difference = x.iter().zip(&x_whole).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
     println!(
-        "{} DOFs, {} elements, slide increment {:.4} µm, {} rounds (medians; {} thread(s)):",
+        "{} DOFs, {} elements, slide increment {:.4} µm, {} rounds (medians; {} thread(s)); backend {}, \
+         its solution off the whole LDLᵀ's by {:.1e} (largest difference over largest entry):",
         n,
         model.mesh.elements.len(),
         ds,
         rounds,
-        rayon::current_num_threads()
+        rayon::current_num_threads(),
+        solver.name(),
+        if scale > 0.0 { difference / scale } else { difference },
     );
     for (part, m) in PASS_PARTS.iter().zip(&medians) {
         if m.is_nan() {

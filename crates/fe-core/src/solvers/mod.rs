@@ -7,8 +7,14 @@
 mod faer_ldlt;
 #[cfg(feature = "faer")]
 mod faer_lu;
+#[cfg(feature = "faer")]
+mod ldlt_block;
 #[cfg(feature = "sprs")]
 mod sprs_pcg;
+#[cfg(feature = "faer")]
+pub mod subtree_split;
+#[cfg(feature = "faer")]
+mod two_way;
 
 #[cfg(feature = "faer")]
 pub use faer_ldlt::FaerLdlt;

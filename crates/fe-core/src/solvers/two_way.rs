@@ -1,0 +1,439 @@
+//! The LDLᵀ of a bisected matrix on two threads: each side with the separator last, then the
+//! separator's dense Schur complement.
+//!
+//! With the unknowns split into sides 0 and 1 and a separator `s`
+//! ([`super::subtree_split`]),
+//!
+//! ```text
+//!     ⎡A₀₀  0   A₀ₛ⎤
+//! A = ⎢ 0  A₁₁  A₁ₛ⎥ ,   S = Aₛₛ − Aₛ₀ A₀₀⁻¹ A₀ₛ − Aₛ₁ A₁₁⁻¹ A₁ₛ .
+//!     ⎣Aₛ₀ Aₛ₁  Aₛₛ⎦
+//! ```
+//!
+//! Each side `k` is factorised as its own block `Mₖ = [Aₖₖ Aₖₛ; Aₛₖ Aₛₛ]` (in the whole
+//! factor's order, the separator last), on its own thread. The trailing block of that factor,
+//! `Lₛₛ Dₛₛ Lₛₛᵀ = Aₛₛ − Aₛₖ Aₖₖ⁻¹ Aₖₛ = Tₖ`, is rebuilt densely, so that `S = T₀ + T₁ − Aₛₛ`,
+//! which is factorised (dense LDLᵀ). The leading part of `Mₖ`'s factor is `Aₖₖ`'s.
+//!
+//! A solve runs the forward substitution of each side over its own columns only, which
+//! leaves `bₛ − Aₛₖ Aₖₖ⁻¹ bₖ` in the separator's entries (the factor's `Lₛₖ Lₖₖ⁻¹ = Aₛₖ
+//! Aₖₖ⁻¹`); the separator is solved with `S`; the backward substitution of each side then
+//! reads the separator's solution (block Gaussian elimination, e.g. Davis, *Direct Methods
+//! for Sparse Linear Systems*, SIAM 2006, §7.6).
+//!
+//! The arithmetic is the same whichever thread runs which side, and in the same order: the
+//! results do not depend on the thread count. Without pivoting, as the whole factor.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
+use faer::linalg::triangular_solve;
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
+
+use super::ldlt_block::{error, LdltBlock};
+use crate::linear_solver::SolverError;
+use crate::sparse::CscMatrix;
+
+/// One side: its block (side in AMD's order, then the separator) and its scratch.
+struct Side {
+    block: LdltBlock,
+    /// Unknowns of the side proper (the block's leading columns).
+    own: usize,
+    /// The rebuilt trailing block `Tₖ` (lower triangle, `s × s`).
+    trailing: Mat<f64>,
+    /// The trailing factor's `L` (unit lower) and `D`, densely.
+    l_trailing: Mat<f64>,
+    ld_trailing: Mat<f64>,
+    /// A right-hand side in the block's order.
+    rhs: Vec<f64>,
+}
+
+/// The two-way factor.
+pub(super) struct TwoWay {
+    sides: [Side; 2],
+    separator: Vec<usize>,
+    /// Positions of the separator block's lower entries in `A` (`(row, col, k)` local).
+    separator_entries: Vec<(usize, usize, usize)>,
+    /// `S`, then its dense LDLᵀ in place (`D` on the diagonal).
+    schur: Mat<f64>,
+    schur_mem: MemBuffer,
+    /// The separator's right-hand side and solution.
+    separator_rhs: Vec<f64>,
+}
+
+impl Side {
+    fn new(a: &CscMatrix, side: &[usize], separator: &[usize]) -> Result<Self, SolverError> {
+        let forward: Vec<usize> = side.iter().chain(separator).copied().collect();
+        let block = LdltBlock::new(a, forward)?;
+        let s = separator.len();
+        Ok(Self {
+            own: side.len(),
+            rhs: vec![0.0; block.len()],
+            block,
+            trailing: Mat::zeros(s, s),
+            l_trailing: Mat::zeros(s, s),
+            ld_trailing: Mat::zeros(s, s),
+        })
+    }
+
+    /// Factorises the block and rebuilds its trailing block `Tₖ = Lₛₛ Dₛₛ Lₛₛᵀ`.
+    fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
+        self.block.factorize(a)?;
+        self.rebuild()
+    }
+
+    /// Rebuilds the trailing block `Tₖ = Lₛₛ Dₛₛ Lₛₛᵀ` from the factor.
+    fn rebuild(&mut self) -> Result<(), SolverError> {
+        let own = self.own;
+        let Some(sn) = self.block.supernodal() else {
+            return Err(error("no supernodal factor"));
+        };
+        let factor = SupernodalLdltRef::<usize, f64>::new(sn, self.block.l_values());
+        let (l, ld) = (&mut self.l_trailing, &mut self.ld_trailing);
+        for s in 0..sn.n_supernodes() {
+            let node = factor.supernode(s);
+            let (start, size) = (node.start(), node.val().ncols());
+            if start + size <= own {
+                continue;
+            }
+            let val = node.val();
+            for j in start.max(own) - start..size {
+                let col = start + j - own;
+                let d = val[(j, j)];
+                l[(col, col)] = 1.0;
+                ld[(col, col)] = d;
+                for i in j + 1..size {
+                    l[(start + i - own, col)] = val[(i, j)];
+                    ld[(start + i - own, col)] = val[(i, j)] * d;
+                }
+                for (p, &row) in node.pattern().iter().enumerate() {
+                    l[(row - own, col)] = val[(size + p, j)];
+                    ld[(row - own, col)] = val[(size + p, j)] * d;
+                }
+            }
+        }
+        triangular::matmul(
+            self.trailing.as_mut(),
+            BlockStructure::TriangularLower,
+            Accum::Replace,
+            ld.as_ref(),
+            BlockStructure::TriangularLower,
+            l.as_ref().transpose(),
+            BlockStructure::UnitTriangularUpper,
+            1.0,
+            Par::Seq,
+        );
+        Ok(())
+    }
+
+    /// The forward substitution over the side's own columns, and the diagonal scaling of
+    /// them: `rhs`'s separator entries become `bₛ − Aₛₖ Aₖₖ⁻¹ bₖ` (with `bₛ` zero here).
+    fn forward(&mut self) {
+        let own = self.own;
+        let Some(sn) = self.block.supernodal() else {
+            return;
+        };
+        let factor = SupernodalLdltRef::<usize, f64>::new(sn, self.block.l_values());
+        let x = &mut self.rhs;
+        let mut tmp: Vec<f64> = Vec::new();
+        for s in 0..sn.n_supernodes() {
+            let node = factor.supernode(s);
+            let (start, size) = (node.start(), node.val().ncols());
+            if start >= own {
+                break;
+            }
+            let m = size.min(own - start);
+            let val = node.val();
+            let top = val.subrows(0, m).subcols(0, m);
+            triangular_solve::solve_unit_lower_triangular_in_place_with_conj(
+                top,
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
+                Par::Seq,
+            );
+            // The rest of the supernode's rows: its diagonal block below column m, then the
+            // pattern.
+            let below = val.subrows(m, val.nrows() - m).subcols(0, m);
+            tmp.clear();
+            tmp.resize(below.nrows(), 0.0);
+            mul_into(&mut tmp, below, &x[start..start + m]);
+            for (i, t) in tmp.iter().enumerate() {
+                let row = if i < size - m {
+                    start + m + i
+                } else {
+                    node.pattern()[i - (size - m)]
+                };
+                x[row] -= t;
+            }
+            for j in 0..m {
+                x[start + j] /= val[(j, j)];
+            }
+        }
+    }
+
+    /// The backward substitution over the side's own columns, with the separator's solution
+    /// in `rhs`'s separator entries.
+    fn backward(&mut self) {
+        let own = self.own;
+        let Some(sn) = self.block.supernodal() else {
+            return;
+        };
+        let factor = SupernodalLdltRef::<usize, f64>::new(sn, self.block.l_values());
+        let x = &mut self.rhs;
+        let mut tmp: Vec<f64> = Vec::new();
+        for s in (0..sn.n_supernodes()).rev() {
+            let node = factor.supernode(s);
+            let (start, size) = (node.start(), node.val().ncols());
+            if start >= own {
+                continue;
+            }
+            let m = size.min(own - start);
+            let val = node.val();
+            let below = val.subrows(m, val.nrows() - m).subcols(0, m);
+            tmp.clear();
+            tmp.extend((0..below.nrows()).map(|i| {
+                let row = if i < size - m {
+                    start + m + i
+                } else {
+                    node.pattern()[i - (size - m)]
+                };
+                x[row]
+            }));
+            for j in 0..m {
+                let dot: f64 = (0..below.nrows()).map(|i| below[(i, j)] * tmp[i]).sum();
+                x[start + j] -= dot;
+            }
+            let top = val.subrows(0, m).subcols(0, m);
+            triangular_solve::solve_unit_upper_triangular_in_place_with_conj(
+                top.transpose(),
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
+                Par::Seq,
+            );
+        }
+    }
+}
+
+/// `out = a x` for a column-major block `a`.
+fn mul_into(out: &mut [f64], a: MatRef<'_, f64>, x: &[f64]) {
+    for (j, &xj) in x.iter().enumerate() {
+        if xj != 0.0 {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o += a[(i, j)] * xj;
+            }
+        }
+    }
+}
+
+impl TwoWay {
+    /// The symbolic analysis of both sides for `a`'s pattern: `sides` and `separator` are
+    /// unknowns of `a` in their elimination order.
+    pub(super) fn new(a: &CscMatrix, sides: [&[usize]; 2], separator: &[usize]) -> Result<Self, SolverError> {
+        let sep = separator;
+        let s = sep.len();
+        let sides = [Side::new(a, sides[0], sep)?, Side::new(a, sides[1], sep)?];
+        let separator_entries = (0..s)
+            .flat_map(|c| (c..s).map(move |r| (r, c)))
+            .filter_map(|(r, c)| a.position(sep[r], sep[c]).map(|k| (r, c, k)))
+            .collect();
+        Ok(Self {
+            sides,
+            separator: sep.to_vec(),
+            separator_entries,
+            schur: Mat::zeros(s, s),
+            schur_mem: MemBuffer::new(ldlt::factor::cholesky_in_place_scratch::<f64>(
+                s,
+                Par::Seq,
+                Default::default(),
+            )),
+            separator_rhs: vec![0.0; s],
+        })
+    }
+
+    /// The numeric factorisation of `a`'s values.
+    pub(super) fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
+        let [first, second] = &mut self.sides;
+        let (r0, r1) = rayon::join(|| first.factorize(a), || second.factorize(a));
+        r0?;
+        r1?;
+        let s = self.separator.len();
+        let (t0, t1) = (&self.sides[0].trailing, &self.sides[1].trailing);
+        for j in 0..s {
+            for i in j..s {
+                self.schur[(i, j)] = t0[(i, j)] + t1[(i, j)];
+            }
+        }
+        for &(r, c, k) in &self.separator_entries {
+            self.schur[(r, c)] -= a.values[k];
+        }
+        ldlt::factor::cholesky_in_place(
+            self.schur.as_mut(),
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut self.schur_mem),
+            Default::default(),
+        )
+        .map(|_| ())
+        .map_err(|e| error(format!("separator: {e:?}")))
+    }
+
+    /// Solves `a x = b` with the last factorised `a`.
+    pub(super) fn solve(&mut self, b: &[f64], x: &mut [f64]) {
+        let [first, second] = &mut self.sides;
+        let load = |side: &mut Side| {
+            let own = side.own;
+            for (r, &g) in side.rhs.iter_mut().zip(&side.block.forward).take(own) {
+                *r = b[g];
+            }
+            side.rhs[own..].iter_mut().for_each(|r| *r = 0.0);
+            side.forward();
+        };
+        rayon::join(|| load(first), || load(second));
+        let s = self.separator.len();
+        for (i, (r, &g)) in self.separator_rhs.iter_mut().zip(&self.separator).enumerate() {
+            *r = b[g] + self.sides[0].rhs[self.sides[0].own + i] + self.sides[1].rhs[self.sides[1].own + i];
+        }
+        let schur = self.schur.as_ref();
+        ldlt::solve::solve_in_place_with_conj(
+            schur,
+            schur.diagonal(),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut self.separator_rhs, s, 1),
+            Par::Seq,
+            MemStack::new(&mut []),
+        );
+        let xs = &self.separator_rhs;
+        let [first, second] = &mut self.sides;
+        let back = |side: &mut Side| {
+            let own = side.own;
+            side.rhs[own..].copy_from_slice(xs);
+            side.backward();
+        };
+        rayon::join(|| back(first), || back(second));
+        for side in &self.sides {
+            for (r, &g) in side.rhs.iter().zip(&side.block.forward).take(side.own) {
+                x[g] = *r;
+            }
+        }
+        for (v, &g) in xs.iter().zip(&self.separator) {
+            x[g] = *v;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::linear_solver::{relative_residual, LinearSolver};
+    use crate::solvers::FaerLdlt;
+    use crate::sparse::CscMatrix;
+
+    /// A bilinear-element diffusion matrix on a strip of `nx × ny` nodes, periodic in x, with
+    /// two unknowns a node (coupled within the node) and a coefficient that varies from
+    /// element to element; the bottom row is held by a diagonal spring. SPD.
+    fn periodic_strip(nx: usize, ny: usize, scale: f64) -> CscMatrix {
+        let node = |i: usize, j: usize| j * nx + i % nx;
+        let mut entries: Vec<(usize, usize, f64)> = Vec::new();
+        // The bilinear element's Laplacian on a unit square.
+        let ke = [
+            [4.0, -1.0, -2.0, -1.0],
+            [-1.0, 4.0, -1.0, -2.0],
+            [-2.0, -1.0, 4.0, -1.0],
+            [-1.0, -2.0, -1.0, 4.0],
+        ];
+        for j in 0..ny - 1 {
+            for i in 0..nx {
+                let nodes = [node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)];
+                let k = scale * (1.5 + ((i * 7 + j * 13) % 11) as f64 / 11.0) / 6.0;
+                for (a, &p) in nodes.iter().enumerate() {
+                    for (b, &q) in nodes.iter().enumerate() {
+                        for c in 0..2 {
+                            for d in 0..2 {
+                                let w = if c == d { 1.0 } else { 0.3 };
+                                entries.push((2 * p + c, 2 * q + d, k * w * ke[a][b]));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for i in 0..nx {
+            for c in 0..2 {
+                entries.push((2 * node(i, 0) + c, 2 * node(i, 0) + c, scale));
+            }
+        }
+        let pairs: Vec<(usize, usize)> = entries.iter().map(|&(r, c, _)| (r, c)).collect();
+        let mut a = CscMatrix::from_pattern(2 * nx * ny, &pairs);
+        for (r, c, v) in entries {
+            let k = a.position(r, c).unwrap();
+            a.values[k] += v;
+        }
+        a
+    }
+
+    fn rhs(n: usize) -> Vec<f64> {
+        (0..n).map(|i| (0.37 * i as f64).sin() + 0.1).collect()
+    }
+
+    /// The two-way factor of a periodic strip solves as the whole one does, to round-off,
+    /// also after new values on the same pattern.
+    #[test]
+    fn the_two_way_factor_solves_as_the_whole_one() {
+        let (nx, ny) = (160, 12);
+        let mut two_way = FaerLdlt::default();
+        let mut whole = FaerLdlt::whole();
+        for scale in [1.0, 250.0] {
+            let a = periodic_strip(nx, ny, scale);
+            let b = rhs(a.n);
+            let (mut x, mut y) = (vec![0.0; a.n], vec![0.0; a.n]);
+            two_way.factorize(&a).unwrap();
+            two_way.solve(&b, &mut x).unwrap();
+            whole.factorize(&a).unwrap();
+            whole.solve(&b, &mut y).unwrap();
+            assert!(two_way.is_two_way() && !whole.is_two_way());
+            let largest = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let difference = x.iter().zip(&y).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
+            assert!(difference <= 1e-12 * largest, "{difference:e} of {largest:e}");
+            assert!(relative_residual(&a, &b, &x) < 1e-13);
+        }
+    }
+
+    /// The same bits on one thread and on two: each side's arithmetic does not depend on
+    /// which thread runs it.
+    #[test]
+    fn the_two_way_factor_is_the_same_bits_on_one_and_two_threads() {
+        let a = periodic_strip(160, 12, 3.0);
+        let b = rhs(a.n);
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut s = FaerLdlt::default();
+                let mut x = vec![0.0; a.n];
+                s.factorize(&a).unwrap();
+                s.solve(&b, &mut x).unwrap();
+                assert!(s.is_two_way());
+                x
+            })
+        };
+        let (one, two) = (on(1), on(2));
+        assert!(one.iter().zip(&two).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+
+    /// A singular matrix is an error, not a panic or a silent answer.
+    #[test]
+    fn a_singular_matrix_is_an_error() {
+        let mut a = periodic_strip(160, 12, 1.0);
+        // Unknown 0 loses its column and row.
+        for c in 0..a.n {
+            for k in a.col_ptr[c]..a.col_ptr[c + 1] {
+                if c == 0 || a.row_idx[k] == 0 {
+                    a.values[k] = 0.0;
+                }
+            }
+        }
+        let mut s = FaerLdlt::default();
+        let mut x = vec![0.0; a.n];
+        let failed = s.factorize(&a).is_err() || s.solve(&rhs(a.n), &mut x).is_err();
+        assert!(failed && s.is_two_way());
+    }
+}
