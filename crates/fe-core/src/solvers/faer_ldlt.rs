@@ -12,6 +12,13 @@ use super::two_way::TwoWay;
 use crate::linear_solver::{LinearSolver, SolveStats, SolverError};
 use crate::sparse::CscMatrix;
 
+/// The two-way factor is chosen when its estimated work on the longer thread is at most this
+/// share of the whole factor's. Its dense passes run faster per multiply-add than the sparse
+/// ones, but its solve and its threads cost more than the estimate: at 0.98 (surface B under
+/// `Fast`, 1 625 unknowns) it was 2 % slower to factorise and 1.6× slower to solve, at 0.75
+/// (the default scene) 1.45× faster and 1.19× faster (`hysfric bench --passes`).
+const TWO_WAY_MAX_WORK: f64 = 0.85;
+
 /// faer sparse LDLᵀ (reads the lower triangle).
 #[derive(Default)]
 pub struct FaerLdlt {
@@ -50,7 +57,7 @@ impl FaerLdlt {
         let whole_work = whole.work();
         let split = match self.whole_only {
             true => None,
-            false => whole.subtree_split().filter(|s| s.work < whole_work),
+            false => whole.subtree_split().filter(|s| s.work < TWO_WAY_MAX_WORK * whole_work),
         };
         self.factor = Some(match split {
             Some(split) => {

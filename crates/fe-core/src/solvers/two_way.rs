@@ -26,6 +26,7 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt;
+use faer::linalg::matmul;
 use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::linalg::triangular_solve;
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
@@ -157,7 +158,15 @@ impl Side {
             let below = val.subrows(m, val.nrows() - m).subcols(0, m);
             tmp.clear();
             tmp.resize(below.nrows(), 0.0);
-            mul_into(&mut tmp, below, &x[start..start + m]);
+            let rows = tmp.len();
+            matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut tmp, rows, 1),
+                Accum::Replace,
+                below,
+                MatRef::from_column_major_slice(&x[start..start + m], m, 1),
+                1.0,
+                Par::Seq,
+            );
             for (i, t) in tmp.iter().enumerate() {
                 let row = if i < size - m {
                     start + m + i
@@ -200,10 +209,15 @@ impl Side {
                 };
                 x[row]
             }));
-            for j in 0..m {
-                let dot: f64 = (0..below.nrows()).map(|i| below[(i, j)] * tmp[i]).sum();
-                x[start + j] -= dot;
-            }
+            let rows = tmp.len();
+            matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
+                Accum::Add,
+                below.transpose(),
+                MatRef::from_column_major_slice(&tmp, rows, 1),
+                -1.0,
+                Par::Seq,
+            );
             let top = val.subrows(0, m).subcols(0, m);
             triangular_solve::solve_unit_upper_triangular_in_place_with_conj(
                 top.transpose(),
@@ -211,17 +225,6 @@ impl Side {
                 MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
                 Par::Seq,
             );
-        }
-    }
-}
-
-/// `out = a x` for a column-major block `a`.
-fn mul_into(out: &mut [f64], a: MatRef<'_, f64>, x: &[f64]) {
-    for (j, &xj) in x.iter().enumerate() {
-        if xj != 0.0 {
-            for (i, o) in out.iter_mut().enumerate() {
-                *o += a[(i, j)] * xj;
-            }
         }
     }
 }
