@@ -233,10 +233,10 @@ fn the_indefinite_tangent_case_converges_and_balances() {
     assert!((s.estimates.mu_energy / s.estimates.mu_force - 1.0).abs() < 0.03);
 }
 
-/// A+B at 25 °C at the study's 0.25 µm mesh (≈ 2 minutes: 122 s on 2 cores, 8 054 Newton
+/// A+B at 25 °C at the study's 0.25 µm mesh (≈ 1 minute: 62–69 s on 2 cores, 8 085 Newton
 /// iterations): steady, the energy balance within 2 % and µ_energy within 2 % of µ_force.
 #[test]
-#[ignore = "A+B at 0.25 µm: ≈ 2 minutes; cargo test --release --test hard_cases -- --ignored"]
+#[ignore = "A+B at 0.25 µm: ≈ 1 minute; cargo test --release --test hard_cases -- --ignored"]
 fn ab_25c_at_the_study_mesh() {
     let scene = Scene::load(
         &root().join("scenes/paper/AB_25C_joint40.ron"),
