@@ -387,7 +387,7 @@ fn coulomb_interface_friction_on_a_flat_surface_gives_mu_interface() {
         100.0 * s.energy_balance_error,
         r.summary.model.solver
     );
-    assert_eq!(r.summary.model.solver, "faer-lu");
+    assert_eq!(r.summary.model.solver, "ldlt-gmres");
     reference.check("coulomb_flat/mu_force", s.estimates.mu_force / 0.3 - 1.0);
     reference.check("coulomb_flat/mu_energy", s.estimates.mu_energy / 0.3 - 1.0);
     assert!(s.allfd > 0.0);

@@ -245,11 +245,12 @@ impl Default for Loading {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub enum SolverSpec {
-    /// faer supernodal sparse LDLᵀ (default; LU under a Coulomb interface).
+    /// faer supernodal sparse LDLᵀ (default; under a Coulomb interface, GMRES preconditioned by
+    /// the LDLᵀ of the tangent's symmetric part).
     #[default]
     FaerLdlt,
-    /// faer sparse LU, whatever the tangent (what a Coulomb interface selects; 5.5–13× the
-    /// LDLᵀ's factorisation time and 1.4–5× its memory on a symmetric tangent, docs/speed.md
+    /// faer sparse LU, whatever the tangent (what a Coulomb interface selected until
+    /// `FaerLdlt` took it on with GMRES; 5.5–13× the LDLᵀ's factorisation time and 1.4–5× its memory on a symmetric tangent, docs/speed.md
     /// "Scale").
     FaerLu,
     /// Jacobi-preconditioned CG on sprs matrices (slow on near-incompressible rubber).

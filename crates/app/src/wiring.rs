@@ -8,7 +8,7 @@ use fe_core::mesh::{CellMesh, MeshSettings};
 use fe_core::model::CellParts;
 use fe_core::newton::LineSearch;
 use fe_core::sliding::{snapped_increment, SlidingSettings};
-use fe_core::solvers::{FaerLdlt, FaerLu, SprsPcg};
+use fe_core::solvers::{FaerLdlt, FaerLu, SprsPcg, SymmetricPartGmres};
 use fe_core::{Constitutive, LinearSolver, RoughSurface};
 use material::linear_viscoelastic::LinearViscoelastic;
 use postproc::friction::SemiAnalytical;
@@ -167,7 +167,8 @@ pub fn validate_loading(scene: &Scene) -> Result<(), AppError> {
     if matches!(scene.numerics.solver, SolverSpec::SprsPcg { .. }) && scene.contact.interface_friction() > 0.0 {
         return Err(AppError::Invalid(
             "numerics.solver = SprsPcg (conjugate gradients) needs a symmetric tangent, and the Coulomb interface \
-             (contact interface_friction > 0) makes it non-symmetric: use solver FaerLdlt (LU is then chosen)"
+             (contact interface_friction > 0) makes it non-symmetric: use solver FaerLdlt (GMRES on the LDLᵀ of its symmetric part is then \
+             chosen) or FaerLu"
                 .into(),
         ));
     }
@@ -328,10 +329,11 @@ pub fn material(scene: &Scene) -> Result<Box<dyn Constitutive>, AppError> {
     Ok(scene.material.build(scene.temperature_c, scene.base_dir.as_deref())?)
 }
 
-/// The linear solver of a scene (a Coulomb interface makes the tangent non-symmetric: LU).
+/// The linear solver of a scene (a Coulomb interface makes the tangent non-symmetric: GMRES
+/// on the LDLᵀ of its symmetric part, with faer's LU behind it).
 pub fn solver(scene: &Scene) -> Box<dyn LinearSolver> {
     match scene.numerics.solver {
-        SolverSpec::FaerLdlt if scene.contact.interface_friction() > 0.0 => Box::new(FaerLu::default()),
+        SolverSpec::FaerLdlt if scene.contact.interface_friction() > 0.0 => Box::new(SymmetricPartGmres::default()),
         SolverSpec::FaerLdlt => Box::new(FaerLdlt::default()),
         SolverSpec::FaerLu => Box::new(FaerLu::default()),
         SolverSpec::SprsPcg {

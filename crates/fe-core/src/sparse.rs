@@ -1,7 +1,7 @@
 //! Compressed-sparse-column matrix with a fixed pattern, refilled each Newton iteration.
 
 /// A square CSC matrix (full, both triangles) whose pattern is built once per mesh.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct CscMatrix {
     /// Dimension.
     pub n: usize,

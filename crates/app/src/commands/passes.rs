@@ -59,6 +59,9 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let u = state.u.clone();
     let n = u.len();
     let (mut r, mut x, mut k) = (vec![0.0; n], vec![0.0; n], model.matrix());
+    // The whole LDLᵀ beside the run's own, when that is the LDLᵀ (not under a Coulomb
+    // interface's LU, nor the iterative solver).
+    let symmetric = solver.name() == "faer-ldlt";
     let mut whole = fe_core::solvers::FaerLdlt::whole();
     let mut x_whole: Vec<f64> = vec![0.0; n];
     let rounds = args.repeat.max(3) as usize;
@@ -89,12 +92,17 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         let clock = Instant::now();
         solver.solve(&r, &mut x).map_err(fe_core::FeError::from)?;
         t[5] = clock.elapsed().as_secs_f64();
-        let clock = Instant::now();
-        whole.factorize(&k).map_err(fe_core::FeError::from)?;
-        t[6] = clock.elapsed().as_secs_f64();
-        let clock = Instant::now();
-        whole.solve(&r, &mut x_whole).map_err(fe_core::FeError::from)?;
-        t[7] = clock.elapsed().as_secs_f64();
+        if symmetric {
+            let clock = Instant::now();
+            whole.factorize(&k).map_err(fe_core::FeError::from)?;
+            t[6] = clock.elapsed().as_secs_f64();
+            let clock = Instant::now();
+            whole.solve(&r, &mut x_whole).map_err(fe_core::FeError::from)?;
+            t[7] = clock.elapsed().as_secs_f64();
+        } else {
+            t[6] = f64::NAN;
+            t[7] = f64::NAN;
+        }
         if round > 0 {
             times.iter_mut().zip(t).for_each(|(v, t)| v.push(t));
         }
@@ -109,19 +117,27 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let factorisation = medians[4];
     let scale = x_whole.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let difference = x.iter().zip(&x_whole).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    let agreement = match symmetric {
+        true => format!(
+            ", its solution off the whole LDLᵀ's by {:.1e} (largest difference over largest entry)",
+            if scale > 0.0 { difference / scale } else { difference }
+        ),
+        false => String::new(),
+    };
     println!(
-        "{} DOFs, {} elements, slide increment {:.4} µm, {} rounds (medians; {} thread(s)); backend {}, \
-         its solution off the whole LDLᵀ's by {:.1e} (largest difference over largest entry):",
+        "{} DOFs, {} elements, slide increment {:.4} µm, {} rounds (medians; {} thread(s)); backend {}{}:",
         n,
         model.mesh.elements.len(),
         ds,
         rounds,
         rayon::current_num_threads(),
         solver.name(),
-        if scale > 0.0 { difference / scale } else { difference },
+        agreement,
     );
-    for (part, m) in PASS_PARTS.iter().zip(&medians) {
-        if m.is_nan() {
+    for (i, (part, m)) in PASS_PARTS.iter().zip(&medians).enumerate() {
+        if m.is_nan() && i >= 6 {
+            println!("  {part:<26} not timed: the run's backend is {}", solver.name());
+        } else if m.is_nan() {
             println!("  {part:<26} not available for this law (the energy pass runs instead)");
         } else {
             println!(

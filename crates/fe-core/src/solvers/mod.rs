@@ -14,6 +14,8 @@ mod sprs_pcg;
 #[cfg(feature = "faer")]
 pub mod subtree_split;
 #[cfg(feature = "faer")]
+mod symmetric_part_gmres;
+#[cfg(feature = "faer")]
 mod two_way;
 
 #[cfg(feature = "faer")]
@@ -22,6 +24,8 @@ pub use faer_ldlt::FaerLdlt;
 pub use faer_lu::FaerLu;
 #[cfg(feature = "sprs")]
 pub use sprs_pcg::SprsPcg;
+#[cfg(feature = "faer")]
+pub use symmetric_part_gmres::SymmetricPartGmres;
 
 #[cfg(test)]
 mod tests {

@@ -328,45 +328,42 @@ impl TwoWay {
 #[cfg(test)]
 mod tests {
     use crate::linear_solver::{relative_residual, LinearSolver};
+    use crate::mesh::{CellMesh, MeshSettings};
     use crate::solvers::FaerLdlt;
     use crate::sparse::CscMatrix;
 
-    /// A bilinear-element diffusion matrix on a strip of `nx × ny` nodes, periodic in x, with
-    /// two unknowns a node (coupled within the node) and a coefficient that varies from
-    /// element to element; the bottom row is held by a diagonal spring. SPD.
-    fn periodic_strip(nx: usize, ny: usize, scale: f64) -> CscMatrix {
-        let node = |i: usize, j: usize| j * nx + i % nx;
-        let mut entries: Vec<(usize, usize, f64)> = Vec::new();
-        // The bilinear element's Laplacian on a unit square.
+    /// The bilinear diffusion matrix of `mesh`'s elements (two unknowns a node, coupled within
+    /// the node; the element's unit-square matrix scaled by a coefficient that varies from
+    /// element to element), its bottom row held by a spring: SPD, with the pattern of the
+    /// cell's tangent (hanging nodes kept as nodes of their own).
+    fn graded_cell(mesh: &CellMesh, scale: f64) -> CscMatrix {
         let ke = [
             [4.0, -1.0, -2.0, -1.0],
             [-1.0, 4.0, -1.0, -2.0],
             [-2.0, -1.0, 4.0, -1.0],
             [-1.0, -2.0, -1.0, 4.0],
         ];
-        for j in 0..ny - 1 {
-            for i in 0..nx {
-                let nodes = [node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)];
-                let k = scale * (1.5 + ((i * 7 + j * 13) % 11) as f64 / 11.0) / 6.0;
-                for (a, &p) in nodes.iter().enumerate() {
-                    for (b, &q) in nodes.iter().enumerate() {
-                        for c in 0..2 {
-                            for d in 0..2 {
-                                let w = if c == d { 1.0 } else { 0.3 };
-                                entries.push((2 * p + c, 2 * q + d, k * w * ke[a][b]));
-                            }
+        let mut entries: Vec<(usize, usize, f64)> = Vec::new();
+        for (e, element) in mesh.elements.iter().enumerate() {
+            let k = scale * (1.5 + (e % 11) as f64 / 11.0) / 6.0;
+            for (a, &p) in element.nodes.iter().enumerate() {
+                for (b, &q) in element.nodes.iter().enumerate() {
+                    for c in 0..2 {
+                        for d in 0..2 {
+                            let w = if c == d { 1.0 } else { 0.3 };
+                            entries.push((2 * p + c, 2 * q + d, k * w * ke[a][b]));
                         }
                     }
                 }
             }
         }
-        for i in 0..nx {
+        for &i in &mesh.bottom {
             for c in 0..2 {
-                entries.push((2 * node(i, 0) + c, 2 * node(i, 0) + c, scale));
+                entries.push((2 * i + c, 2 * i + c, scale));
             }
         }
         let pairs: Vec<(usize, usize)> = entries.iter().map(|&(r, c, _)| (r, c)).collect();
-        let mut a = CscMatrix::from_pattern(2 * nx * ny, &pairs);
+        let mut a = CscMatrix::from_pattern(2 * mesh.nodes.len(), &pairs);
         for (r, c, v) in entries {
             let k = a.position(r, c).unwrap();
             a.values[k] += v;
@@ -378,15 +375,21 @@ mod tests {
         (0..n).map(|i| (0.37 * i as f64).sin() + 0.1).collect()
     }
 
-    /// The two-way factor of a periodic strip solves as the whole one does, to round-off,
-    /// also after new values on the same pattern.
+    /// A graded periodic cell of 100 µm × 100 µm with a 1 µm face: 2 050 unknowns, whose
+    /// two-way factor takes 0.73 of the whole one's work.
+    fn cell_matrix(scale: f64) -> CscMatrix {
+        let mesh = CellMesh::build(&MeshSettings::new(100.0, 100.0, 1.0)).unwrap();
+        graded_cell(&mesh, scale)
+    }
+
+    /// The two-way factor of a cell solves as the whole one does, to round-off, also after
+    /// new values on the same pattern.
     #[test]
     fn the_two_way_factor_solves_as_the_whole_one() {
-        let (nx, ny) = (160, 12);
         let mut two_way = FaerLdlt::default();
         let mut whole = FaerLdlt::whole();
         for scale in [1.0, 250.0] {
-            let a = periodic_strip(nx, ny, scale);
+            let a = cell_matrix(scale);
             let b = rhs(a.n);
             let (mut x, mut y) = (vec![0.0; a.n], vec![0.0; a.n]);
             two_way.factorize(&a).unwrap();
@@ -405,7 +408,7 @@ mod tests {
     /// which thread runs it.
     #[test]
     fn the_two_way_factor_is_the_same_bits_on_one_and_two_threads() {
-        let a = periodic_strip(160, 12, 3.0);
+        let a = cell_matrix(3.0);
         let b = rhs(a.n);
         let on = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
@@ -425,7 +428,7 @@ mod tests {
     /// A singular matrix is an error, not a panic or a silent answer.
     #[test]
     fn a_singular_matrix_is_an_error() {
-        let mut a = periodic_strip(160, 12, 1.0);
+        let mut a = cell_matrix(1.0);
         // Unknown 0 loses its column and row.
         for c in 0..a.n {
             for k in a.col_ptr[c]..a.col_ptr[c + 1] {
