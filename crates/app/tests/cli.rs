@@ -185,9 +185,10 @@ fn bench_passes_times_the_parts_of_a_sliding_step() {
         assert!(ms > 0.0 && ms.is_finite(), "{line}");
     }
     assert!(!out.contains("not available"), "{out}");
-    // The run's factor (two-way on this mesh) solves as the whole one does, to round-off.
+    // The run's factor solves as the whole one does, to round-off (the two-way factor where
+    // it is taken: not on this coarse cell; the solver tests check it).
     let off: f64 = out
-        .split("whole LDLᵀ's by ")
+        .split("(the whole LDLᵀ) by ")
         .nth(1)
         .and_then(|r| r.split_whitespace().next())
         .and_then(|v| v.parse().ok())

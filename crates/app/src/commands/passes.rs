@@ -6,9 +6,10 @@
 //! it replaced and the booking of the energies that replaces it, a numeric factorisation and a
 //! solve. Interleaving them makes their ratios hold while the machine's speed drifts; the
 //! medians are printed in milliseconds and in factorisations. The factorisation and the solve
-//! are also timed with the whole (one-thread) LDLᵀ beside the run's own, which may be the
-//! two-way one (`fe_core::solvers::FaerLdlt::with_positions`), and the two solutions are
-//! compared.
+//! are also timed with a reference backend beside the run's own, and the two solutions are
+//! compared: the whole (one-thread) LDLᵀ beside the LDLᵀ, which may be the two-way one
+//! (`fe_core::solvers::two_way`), and faer's LU beside GMRES on the symmetric part's LDLᵀ
+//! (a Coulomb interface, `fe_core::solvers::SymmetricPartGmres`).
 
 use std::time::Instant;
 
@@ -28,8 +29,8 @@ pub const PASS_PARTS: [&str; 8] = [
     "energy booking",
     "numeric factorisation",
     "solve",
-    "whole LDLᵀ factorisation",
-    "whole LDLᵀ solve",
+    "reference factorisation",
+    "reference solve",
 ];
 
 pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
@@ -59,10 +60,12 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let u = state.u.clone();
     let n = u.len();
     let (mut r, mut x, mut k) = (vec![0.0; n], vec![0.0; n], model.matrix());
-    // The whole LDLᵀ beside the run's own, when that is the LDLᵀ (not under a Coulomb
-    // interface's LU, nor the iterative solver).
-    let symmetric = solver.name() == "faer-ldlt";
-    let mut whole = fe_core::solvers::FaerLdlt::whole();
+    // The reference beside the run's own backend (none beside the LU or the iterative CG).
+    let (mut reference, reference_name): (Option<Box<dyn LinearSolver>>, &str) = match solver.name() {
+        "faer-ldlt" => (Some(Box::new(fe_core::solvers::FaerLdlt::whole())), "the whole LDLᵀ"),
+        "ldlt-gmres" => (Some(Box::new(fe_core::solvers::FaerLu::default())), "faer's LU"),
+        _ => (None, ""),
+    };
     let mut x_whole: Vec<f64> = vec![0.0; n];
     let rounds = args.repeat.max(3) as usize;
     let mut times: Vec<Vec<f64>> = vec![Vec::with_capacity(rounds); PASS_PARTS.len()];
@@ -92,12 +95,12 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         let clock = Instant::now();
         solver.solve(&r, &mut x).map_err(fe_core::FeError::from)?;
         t[5] = clock.elapsed().as_secs_f64();
-        if symmetric {
+        if let Some(reference) = reference.as_mut() {
             let clock = Instant::now();
-            whole.factorize(&k).map_err(fe_core::FeError::from)?;
+            reference.factorize(&k).map_err(fe_core::FeError::from)?;
             t[6] = clock.elapsed().as_secs_f64();
             let clock = Instant::now();
-            whole.solve(&r, &mut x_whole).map_err(fe_core::FeError::from)?;
+            reference.solve(&r, &mut x_whole).map_err(fe_core::FeError::from)?;
             t[7] = clock.elapsed().as_secs_f64();
         } else {
             t[6] = f64::NAN;
@@ -117,12 +120,12 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     let factorisation = medians[4];
     let scale = x_whole.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let difference = x.iter().zip(&x_whole).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
-    let agreement = match symmetric {
-        true => format!(
-            ", its solution off the whole LDLᵀ's by {:.1e} (largest difference over largest entry)",
+    let agreement = match reference {
+        Some(_) => format!(
+            ", its solution off the reference's ({reference_name}) by {:.1e} (largest difference over largest entry)",
             if scale > 0.0 { difference / scale } else { difference }
         ),
-        false => String::new(),
+        None => String::new(),
     };
     println!(
         "{} DOFs, {} elements, slide increment {:.4} µm, {} rounds (medians; {} thread(s)); backend {}{}:",
@@ -136,7 +139,10 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
     );
     for (i, (part, m)) in PASS_PARTS.iter().zip(&medians).enumerate() {
         if m.is_nan() && i >= 6 {
-            println!("  {part:<26} not timed: the run's backend is {}", solver.name());
+            println!(
+                "  {part:<26} not timed: no reference beside the run's backend {}",
+                solver.name()
+            );
         } else if m.is_nan() {
             println!("  {part:<26} not available for this law (the energy pass runs instead)");
         } else {
