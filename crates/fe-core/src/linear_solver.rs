@@ -33,7 +33,8 @@ pub enum SolverError {
 pub struct SolveStats {
     /// Iterations (1 for a direct solver).
     pub iterations: usize,
-    /// Relative residual ‖b − Ax‖/‖b‖ when the solver computed it, else 0.
+    /// Relative residual ‖b − Ax‖/‖b‖ when the solver computed it (in the norm it used: the
+    /// 2-norm for CG, the ∞-norm for GMRES), else 0.
     pub relative_residual: f64,
 }
 

@@ -10,8 +10,8 @@
 //! under AMD the root's two subtrees are the cell's halves on either side of its last
 //! separator.
 //!
-//! The time estimate is the factor's work in multiply-adds, `Σ c_j²` over the columns (`c_j`
-//! a column's entries on and below the diagonal): the heavier side's subtrees, plus three
+//! The time estimate is a work measure of the factor, `Σ c_j²` over the columns (`c_j` a
+//! column's entries on and below the diagonal; about twice its multiply-adds): the heavier side's subtrees, plus three
 //! dense passes over the `s × s` separator (`s³/3` each: its trailing factor in each side's
 //! block, the rebuild of that block, and the factor of the Schur complement,
 //! [`super::two_way`]).

@@ -1,5 +1,5 @@
-//! Direct solver for tangents that are symmetric but for a few rows: GMRES on `K`,
-//! preconditioned by the LDLᵀ of its symmetric part.
+//! A solver for tangents that are symmetric but for a few rows: GMRES on `K`, preconditioned
+//! by the LDLᵀ of its symmetric part.
 //!
 //! A slipping Coulomb interface couples each slipping node's tangential force to its normal
 //! gap one way (`∂t/∂g = µ ∂p/∂g`), so the tangent is `K = Kₛ + Kₐ` with `Kₛ = (K + Kᵀ)/2`
@@ -13,7 +13,8 @@
 //!
 //! The residual it reaches is checked on `K` itself; should GMRES not reach
 //! [`SymmetricPartGmres::TOLERANCE`] in [`SymmetricPartGmres::MAX_ITERATIONS`], or should the
-//! symmetric part not factorise, the matrix is factorised by [`FaerLu`] and solved by it.
+//! symmetric part not factorise, the matrix is factorised by [`FaerLu`] and solved by it;
+//! after [`SymmetricPartGmres::FALLBACKS_TO_STAY`] such solves in a row the LU keeps the run.
 //! Every step is a fixed sequence of operations: the results do not depend on the thread
 //! count.
 
@@ -42,14 +43,17 @@ pub struct SymmetricPartGmres {
     /// A solve's residual, `K x` and correction.
     cycle: (Vec<f64>, Vec<f64>, Vec<f64>),
     factorised: bool,
-    /// GMRES iterations over all solves, and solves that fell back on the LU.
+    /// GMRES iterations over all solves, solves that fell back on the LU, and those in a row.
     iterations: usize,
     fallbacks: usize,
+    fallbacks_in_a_row: usize,
+    /// The LU solves every matrix from now on.
+    lu_only: bool,
 }
 
 impl SymmetricPartGmres {
-    /// The backward error `‖b − K x‖∞ / (‖K‖∞ ‖x‖∞ + ‖b‖∞)` a solve must reach: a few
-    /// hundred units of round-off, which is what a direct solve's own residual is made of. (A
+    /// The backward error `‖b − K x‖∞ / (‖K‖∞ ‖x‖∞ + ‖b‖∞)` a solve must reach: about 45
+    /// machine epsilons, of the order of a direct solve's own residual. (A
     /// residual relative to `‖b‖` alone would ask an ill-conditioned `K` for more than its
     /// round-off allows, or let the error grow with its condition.)
     pub const TOLERANCE: f64 = 1e-14;
@@ -58,6 +62,8 @@ impl SymmetricPartGmres {
     /// GMRES iterations in a cycle, and cycles, before the LU takes over.
     pub const MAX_ITERATIONS: usize = 40;
     const MAX_CYCLES: usize = 4;
+    /// Solves in a row that fell back on the LU, after which the LU solves every matrix.
+    pub const FALLBACKS_TO_STAY: usize = 3;
 
     /// GMRES iterations over all solves so far, and the solves that fell back on the LU.
     pub fn counts(&self) -> (usize, usize) {
@@ -161,8 +167,12 @@ impl LinearSolver for SymmetricPartGmres {
     }
 
     fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
+        self.factorised = false;
         let same_pattern = self.matrix.n == a.n && self.matrix.col_ptr == a.col_ptr && self.matrix.row_idx == a.row_idx;
         if !same_pattern {
+            // A new pattern: new analyses too.
+            self.ldlt = FaerLdlt::default();
+            self.lu = None;
             self.transpose = (0..a.n)
                 .flat_map(|c| (a.col_ptr[c]..a.col_ptr[c + 1]).map(move |k| (k, c)))
                 .map(|(k, c)| {
@@ -183,9 +193,11 @@ impl LinearSolver for SymmetricPartGmres {
             row_sums[r] += a.values[k].abs();
         }
         self.matrix_norm = row_sums.into_iter().fold(0.0, f64::max);
-        self.factorised = false;
         self.on_lu = false;
-        if self.ldlt.factorize(&self.symmetric).is_err() {
+        if self.lu_only {
+            self.lu.get_or_insert_with(FaerLu::default).factorize(a)?;
+            self.on_lu = true;
+        } else if self.ldlt.factorize(&self.symmetric).is_err() {
             self.fallbacks += 1;
             let lu = self.lu.get_or_insert_with(FaerLu::default);
             lu.factorize(a)?;
@@ -223,9 +235,20 @@ impl LinearSolver for SymmetricPartGmres {
         let outcome = self.cycles(b, x, b_norm, &mut residual, &mut correction, &mut dx);
         self.cycle = (residual, correction, dx);
         match outcome {
-            Some(stats) => Ok(stats),
+            Some(stats) => {
+                self.fallbacks_in_a_row = 0;
+                Ok(stats)
+            }
             None => {
                 self.fallbacks += 1;
+                self.fallbacks_in_a_row += 1;
+                if self.fallbacks_in_a_row >= Self::FALLBACKS_TO_STAY && !self.lu_only {
+                    tracing::info!(
+                        "ldlt-gmres: GMRES fell short {} solves in a row; faer's LU solves the rest of the run",
+                        self.fallbacks_in_a_row
+                    );
+                    self.lu_only = true;
+                }
                 self.lu_solve(b, x)
             }
         }
@@ -259,6 +282,9 @@ impl SymmetricPartGmres {
                 .iter_mut()
                 .zip(b.iter().zip(correction.iter()))
                 .for_each(|(r, (bi, kx))| *r = bi - kx);
+            if !residual.iter().chain(x.iter()).all(|v| v.is_finite()) {
+                return None;
+            }
             let r_norm = residual.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let x_norm = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let scale = self.matrix_norm * x_norm + b_norm;
@@ -347,8 +373,8 @@ mod tests {
                 "µ {mu}"
             );
             assert_eq!(s.counts().1, 0, "µ {mu}: no fallback");
-            // Two cycles at most: the second takes the residual from the first's 1e-12 to
-            // round-off.
+            // The first cycle's 1e-12 and a second one to round-off (a second cycle is
+            // what µ = 0.3 takes).
             assert!(
                 stats.iterations >= 2 && stats.iterations <= 2 * SymmetricPartGmres::MAX_ITERATIONS,
                 "µ {mu}: {} iterations",

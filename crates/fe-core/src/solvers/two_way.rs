@@ -15,14 +15,17 @@
 //! `Lₛₛ Dₛₛ Lₛₛᵀ = Aₛₛ − Aₛₖ Aₖₖ⁻¹ Aₖₛ = Tₖ`, is rebuilt densely, so that `S = T₀ + T₁ − Aₛₛ`,
 //! which is factorised (dense LDLᵀ). The leading part of `Mₖ`'s factor is `Aₖₖ`'s.
 //!
-//! A solve runs the forward substitution of each side over its own columns only, which
-//! leaves `bₛ − Aₛₖ Aₖₖ⁻¹ bₖ` in the separator's entries (the factor's `Lₛₖ Lₖₖ⁻¹ = Aₛₖ
-//! Aₖₖ⁻¹`); the separator is solved with `S`; the backward substitution of each side then
+//! A solve runs the forward substitution of each side over its own columns only, from a
+//! right-hand side whose separator entries are zero, which leaves `−Aₛₖ Aₖₖ⁻¹ bₖ` there (the
+//! factor's `Lₛₖ Lₖₖ⁻¹ = Aₛₖ Aₖₖ⁻¹`); the separator is solved with `S` for `bₛ` plus both
+//! sides' entries; the backward substitution of each side then
 //! reads the separator's solution (block Gaussian elimination, e.g. Davis, *Direct Methods
 //! for Sparse Linear Systems*, SIAM 2006, §7.6).
 //!
 //! The arithmetic is the same whichever thread runs which side, and in the same order: the
-//! results do not depend on the thread count. Without pivoting, as the whole factor.
+//! results do not depend on the thread count. Without pivoting, as the whole factor; unlike
+//! it, each side's trailing block `Tₖ` must factorise too. A zero or non-finite pivot there
+//! or in `S` is an error, on which [`super::FaerLdlt`] factorises the matrix whole.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt;
@@ -113,6 +116,9 @@ impl Side {
                     ld[(row - own, col)] = val[(size + p, j)] * d;
                 }
             }
+        }
+        if !ld.col_iter().all(|c| c.iter().all(|v| v.is_finite())) {
+            return Err(error("a side's trailing block has a non-finite pivot"));
         }
         triangular::matmul(
             self.trailing.as_mut(),
@@ -254,6 +260,18 @@ impl TwoWay {
         })
     }
 
+    /// Whether a supernode of a side spans the side's last columns and the separator's first
+    /// (the partial substitutions' case).
+    #[cfg(test)]
+    pub(super) fn straddles(&self) -> bool {
+        self.sides.iter().any(|side| {
+            let Some(sn) = side.block.supernodal() else {
+                return false;
+            };
+            (0..sn.n_supernodes()).any(|s| sn.supernode_begin()[s] < side.own && side.own < sn.supernode_end()[s])
+        })
+    }
+
     /// The numeric factorisation of `a`'s values.
     pub(super) fn factorize(&mut self, a: &CscMatrix) -> Result<(), SolverError> {
         let [first, second] = &mut self.sides;
@@ -277,8 +295,11 @@ impl TwoWay {
             MemStack::new(&mut self.schur_mem),
             Default::default(),
         )
-        .map(|_| ())
-        .map_err(|e| error(format!("separator: {e:?}")))
+        .map_err(|e| error(format!("separator: {e:?}")))?;
+        match (0..s).all(|i| self.schur[(i, i)].is_finite()) {
+            true => Ok(()),
+            false => Err(error("separator: a non-finite pivot")),
+        }
     }
 
     /// Solves `a x = b` with the last factorised `a`.
@@ -396,7 +417,7 @@ mod tests {
             two_way.solve(&b, &mut x).unwrap();
             whole.factorize(&a).unwrap();
             whole.solve(&b, &mut y).unwrap();
-            assert!(two_way.is_two_way() && !whole.is_two_way());
+            assert!(two_way.is_two_way() && !whole.is_two_way() && !two_way.fell_back());
             let largest = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let difference = x.iter().zip(&y).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
             assert!(difference <= 1e-12 * largest, "{difference:e} of {largest:e}");
@@ -423,6 +444,59 @@ mod tests {
         };
         let (one, two) = (on(1), on(2));
         assert!(one.iter().zip(&two).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+
+    /// The cell's split has a supernode across a side's end and the separator's start, so the
+    /// partial substitutions' straddling case is what the agreement above checks.
+    #[test]
+    fn a_side_has_a_supernode_across_the_separator() {
+        let a = cell_matrix(1.0);
+        let mut s = FaerLdlt::default();
+        s.factorize(&a).unwrap();
+        let split = s.split_for_test().expect("two-way");
+        assert!(split.straddles());
+    }
+
+    /// An indefinite matrix whose side 0 has a singular trailing block `T₀` while `S` and the
+    /// whole factor's pivots are regular: the two-way factor fails and the whole one solves.
+    #[test]
+    fn a_singular_trailing_block_falls_back_on_the_whole_factor() {
+        // Unknowns 0 and 1 the sides, 2 and 3 the separator: T₀ = [[0, 1], [1, 3]] (a zero
+        // first pivot), T₁ = [[5, 1], [1, 3]], S = [[4, 1], [1, 3]].
+        let pairs = [
+            (0, 0),
+            (1, 1),
+            (2, 2),
+            (3, 3),
+            (0, 2),
+            (2, 0),
+            (1, 2),
+            (2, 1),
+            (2, 3),
+            (3, 2),
+        ];
+        let mut a = CscMatrix::from_pattern(4, &pairs);
+        for (r, c, v) in [
+            (0, 0, 1.0),
+            (1, 1, -1.0),
+            (2, 2, 1.0),
+            (3, 3, 3.0),
+            (0, 2, 1.0),
+            (2, 0, 1.0),
+        ]
+        .into_iter()
+        .chain([(1, 2, 2.0), (2, 1, 2.0), (2, 3, 1.0), (3, 2, 1.0)])
+        {
+            let k = a.position(r, c).unwrap();
+            a.values[k] = v;
+        }
+        let mut s = FaerLdlt::forced_two_way(&a, [&[0], &[1]], &[2, 3]);
+        let b = [1.0, 2.0, 3.0, 4.0];
+        let mut x = [0.0; 4];
+        s.factorize(&a).unwrap();
+        assert!(s.fell_back());
+        s.solve(&b, &mut x).unwrap();
+        assert!(relative_residual(&a, &b, &x) < 1e-14);
     }
 
     /// A singular matrix is an error, not a panic or a silent answer.
