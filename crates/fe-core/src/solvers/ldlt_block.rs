@@ -43,23 +43,28 @@ fn params() -> CholeskySymbolicParams<'static> {
     }
 }
 
-/// AMD's order of the principal submatrix of `a` on `unknowns` (global indices, returned in
-/// AMD's order).
-pub(super) fn amd_order(a: &CscMatrix, unknowns: &[usize]) -> Result<Vec<usize>, SolverError> {
+/// The pattern of `a`'s principal submatrix on `unknowns` (`unknowns[local] = global`), as
+/// `(row, column)` pairs in local indices: both triangles, or the lower one.
+fn sub_pattern(a: &CscMatrix, unknowns: &[usize], lower_only: bool) -> Vec<(usize, usize)> {
     let mut local = vec![usize::MAX; a.n];
     unknowns.iter().enumerate().for_each(|(l, &g)| local[g] = l);
-    let pairs: Vec<(usize, usize)> = unknowns
+    unknowns
         .iter()
         .enumerate()
         .flat_map(|(c, &g)| {
             a.row_idx[a.col_ptr[g]..a.col_ptr[g + 1]]
                 .iter()
                 .map(|&r| local[r])
-                .filter(|&r| r != usize::MAX)
+                .filter(move |&r| r != usize::MAX && (!lower_only || r >= c))
                 .map(move |r| (r, c))
         })
-        .collect();
-    let sub = CscMatrix::from_pattern(unknowns.len(), &pairs);
+        .collect()
+}
+
+/// AMD's order of the principal submatrix of `a` on `unknowns` (global indices, returned in
+/// AMD's order).
+pub(super) fn amd_order(a: &CscMatrix, unknowns: &[usize]) -> Result<Vec<usize>, SolverError> {
+    let sub = CscMatrix::from_pattern(unknowns.len(), &sub_pattern(a, unknowns, false));
     let sym = SymbolicSparseColMatRef::new_checked(sub.n, sub.n, &sub.col_ptr, None, &sub.row_idx);
     let ordered = factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params())
         .map_err(|e| error(format!("{e:?}")))?;
@@ -85,19 +90,7 @@ pub(super) struct LdltBlock {
 impl LdltBlock {
     /// The symbolic factorisation of `a`'s principal submatrix on `forward`, in that order.
     pub(super) fn new(a: &CscMatrix, forward: Vec<usize>) -> Result<Self, SolverError> {
-        let mut local = vec![usize::MAX; a.n];
-        forward.iter().enumerate().for_each(|(l, &g)| local[g] = l);
-        let pairs: Vec<(usize, usize)> = forward
-            .iter()
-            .enumerate()
-            .flat_map(|(c, &g)| {
-                a.row_idx[a.col_ptr[g]..a.col_ptr[g + 1]]
-                    .iter()
-                    .map(|&r| local[r])
-                    .filter(move |&r| r != usize::MAX && r >= c)
-                    .map(move |r| (r, c))
-            })
-            .collect();
+        let pairs = sub_pattern(a, &forward, true);
         let m = forward.len();
         let lower = CscMatrix::from_pattern(m, &pairs);
         let source = (0..m)

@@ -135,7 +135,7 @@ impl Side {
     }
 
     /// The forward substitution over the side's own columns, and the diagonal scaling of
-    /// them: `rhs`'s separator entries become `bₛ − Aₛₖ Aₖₖ⁻¹ bₖ` (with `bₛ` zero here).
+    /// them: `rhs`'s separator entries, zero before, become `−Aₛₖ Aₖₖ⁻¹ bₖ`.
     fn forward(&mut self) {
         let own = self.own;
         let Some(sn) = self.block.supernodal() else {
@@ -174,12 +174,7 @@ impl Side {
                 Par::Seq,
             );
             for (i, t) in tmp.iter().enumerate() {
-                let row = if i < size - m {
-                    start + m + i
-                } else {
-                    node.pattern()[i - (size - m)]
-                };
-                x[row] -= t;
+                x[row_below(start, size, m, node.pattern(), i)] -= t;
             }
             for j in 0..m {
                 x[start + j] /= val[(j, j)];
@@ -207,14 +202,7 @@ impl Side {
             let val = node.val();
             let below = val.subrows(m, val.nrows() - m).subcols(0, m);
             tmp.clear();
-            tmp.extend((0..below.nrows()).map(|i| {
-                let row = if i < size - m {
-                    start + m + i
-                } else {
-                    node.pattern()[i - (size - m)]
-                };
-                x[row]
-            }));
+            tmp.extend((0..below.nrows()).map(|i| x[row_below(start, size, m, node.pattern(), i)]));
             let rows = tmp.len();
             matmul::matmul(
                 MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
@@ -232,6 +220,17 @@ impl Side {
                 Par::Seq,
             );
         }
+    }
+}
+
+/// The row of entry `i` below a supernode's first `m` columns (the supernode starts at column
+/// `start`, has `size` columns and the off-diagonal `pattern`): its diagonal block's rows
+/// below column `m`, then the pattern.
+fn row_below(start: usize, size: usize, m: usize, pattern: &[usize], i: usize) -> usize {
+    if i < size - m {
+        start + m + i
+    } else {
+        pattern[i - (size - m)]
     }
 }
 
