@@ -197,7 +197,7 @@ impl LinearSolver for FaerLdlt {
                     x[old] = *r;
                 }
             }
-            Factor::TwoWay { two_way, .. } => two_way.solve(b, x),
+            Factor::TwoWay { two_way, .. } => two_way.solve(b, x)?,
         }
         if x.iter().any(|v| !v.is_finite()) {
             return Err(error("solution has non-finite entries (singular matrix)"));

@@ -49,8 +49,9 @@ struct Side {
     /// The trailing factor's `L` (unit lower) and `D`, densely.
     l_trailing: Mat<f64>,
     ld_trailing: Mat<f64>,
-    /// A right-hand side in the block's order.
+    /// A right-hand side in the block's order, and a supernode's rows below its diagonal.
     rhs: Vec<f64>,
+    tmp: Vec<f64>,
 }
 
 /// The two-way factor.
@@ -74,6 +75,7 @@ impl Side {
         Ok(Self {
             own: side.len(),
             rhs: vec![0.0; block.len()],
+            tmp: Vec::new(),
             block,
             trailing: Mat::zeros(s, s),
             l_trailing: Mat::zeros(s, s),
@@ -136,37 +138,22 @@ impl Side {
 
     /// The forward substitution over the side's own columns, and the diagonal scaling of
     /// them: `rhs`'s separator entries, zero before, become `−Aₛₖ Aₖₖ⁻¹ bₖ`.
-    fn forward(&mut self) {
-        let own = self.own;
-        let Some(sn) = self.block.supernodal() else {
-            return;
-        };
-        let factor = SupernodalLdltRef::<usize, f64>::new(sn, self.block.l_values());
-        let x = &mut self.rhs;
-        let mut tmp: Vec<f64> = Vec::new();
-        for s in 0..sn.n_supernodes() {
-            let node = factor.supernode(s);
-            let (start, size) = (node.start(), node.val().ncols());
-            if start >= own {
-                break;
-            }
-            let m = size.min(own - start);
-            let val = node.val();
-            let top = val.subrows(0, m).subcols(0, m);
+    fn forward(&mut self) -> Result<(), SolverError> {
+        let (x, tmp) = (&mut self.rhs, &mut self.tmp);
+        for node in own_supernodes(&self.block, self.own)? {
+            let (start, m) = (node.start, node.m);
             triangular_solve::solve_unit_lower_triangular_in_place_with_conj(
-                top,
+                node.top(),
                 Conj::No,
                 MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
                 Par::Seq,
             );
-            // The rest of the supernode's rows: its diagonal block below column m, then the
-            // pattern.
-            let below = val.subrows(m, val.nrows() - m).subcols(0, m);
+            let below = node.below();
             tmp.clear();
             tmp.resize(below.nrows(), 0.0);
             let rows = tmp.len();
             matmul::matmul(
-                MatMut::from_column_major_slice_mut(&mut tmp, rows, 1),
+                MatMut::from_column_major_slice_mut(tmp, rows, 1),
                 Accum::Replace,
                 below,
                 MatRef::from_column_major_slice(&x[start..start + m], m, 1),
@@ -174,53 +161,93 @@ impl Side {
                 Par::Seq,
             );
             for (i, t) in tmp.iter().enumerate() {
-                x[row_below(start, size, m, node.pattern(), i)] -= t;
+                x[node.row_below(i)] -= t;
             }
             for j in 0..m {
-                x[start + j] /= val[(j, j)];
+                x[start + j] /= node.val[(j, j)];
             }
         }
+        Ok(())
     }
 
     /// The backward substitution over the side's own columns, with the separator's solution
     /// in `rhs`'s separator entries.
-    fn backward(&mut self) {
-        let own = self.own;
-        let Some(sn) = self.block.supernodal() else {
-            return;
-        };
-        let factor = SupernodalLdltRef::<usize, f64>::new(sn, self.block.l_values());
-        let x = &mut self.rhs;
-        let mut tmp: Vec<f64> = Vec::new();
-        for s in (0..sn.n_supernodes()).rev() {
-            let node = factor.supernode(s);
-            let (start, size) = (node.start(), node.val().ncols());
-            if start >= own {
-                continue;
-            }
-            let m = size.min(own - start);
-            let val = node.val();
-            let below = val.subrows(m, val.nrows() - m).subcols(0, m);
+    fn backward(&mut self) -> Result<(), SolverError> {
+        let (x, tmp) = (&mut self.rhs, &mut self.tmp);
+        for node in own_supernodes(&self.block, self.own)?.rev() {
+            let (start, m) = (node.start, node.m);
+            let below = node.below();
             tmp.clear();
-            tmp.extend((0..below.nrows()).map(|i| x[row_below(start, size, m, node.pattern(), i)]));
+            tmp.extend((0..below.nrows()).map(|i| x[node.row_below(i)]));
             let rows = tmp.len();
             matmul::matmul(
                 MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
                 Accum::Add,
                 below.transpose(),
-                MatRef::from_column_major_slice(&tmp, rows, 1),
+                MatRef::from_column_major_slice(tmp, rows, 1),
                 -1.0,
                 Par::Seq,
             );
-            let top = val.subrows(0, m).subcols(0, m);
             triangular_solve::solve_unit_upper_triangular_in_place_with_conj(
-                top.transpose(),
+                node.top().transpose(),
                 Conj::No,
                 MatMut::from_column_major_slice_mut(&mut x[start..start + m], m, 1),
                 Par::Seq,
             );
         }
+        Ok(())
     }
+}
+
+/// A supernode that holds some of a side's own columns: it starts at column `start`, has
+/// `size` columns of which the first `m` are the side's, its values `val` (the diagonal
+/// block, then the rows of `pattern`).
+struct OwnSupernode<'a> {
+    start: usize,
+    size: usize,
+    m: usize,
+    val: MatRef<'a, f64>,
+    pattern: &'a [usize],
+}
+
+impl<'a> OwnSupernode<'a> {
+    /// The unit lower triangle of the side's `m` columns.
+    fn top(&self) -> MatRef<'a, f64> {
+        self.val.subrows(0, self.m).subcols(0, self.m)
+    }
+
+    /// The rest of the side's `m` columns: the diagonal block below row `m`, then the pattern.
+    fn below(&self) -> MatRef<'a, f64> {
+        self.val.subrows(self.m, self.val.nrows() - self.m).subcols(0, self.m)
+    }
+
+    /// The row of [`OwnSupernode::below`]'s entry `i`.
+    fn row_below(&self, i: usize) -> usize {
+        row_below(self.start, self.size, self.m, self.pattern, i)
+    }
+}
+
+/// The supernodes of `block`'s factor that hold its first `own` columns, in the elimination
+/// order (the forward substitution's; reversed, the backward one's).
+fn own_supernodes(
+    block: &LdltBlock,
+    own: usize,
+) -> Result<impl DoubleEndedIterator<Item = OwnSupernode<'_>>, SolverError> {
+    let sn = block.supernodal().ok_or_else(|| error("no supernodal factor"))?;
+    let factor = SupernodalLdltRef::<usize, f64>::new(sn, block.l_values());
+    Ok((0..sn.n_supernodes())
+        .map(move |s| factor.supernode(s))
+        .filter(move |node| node.start() < own)
+        .map(move |node| {
+            let size = node.val().ncols();
+            OwnSupernode {
+                start: node.start(),
+                size,
+                m: size.min(own - node.start()),
+                val: node.val(),
+                pattern: node.pattern(),
+            }
+        }))
 }
 
 /// The row of entry `i` below a supernode's first `m` columns (the supernode starts at column
@@ -302,7 +329,7 @@ impl TwoWay {
     }
 
     /// Solves `a x = b` with the last factorised `a`.
-    pub(super) fn solve(&mut self, b: &[f64], x: &mut [f64]) {
+    pub(super) fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<(), SolverError> {
         let [first, second] = &mut self.sides;
         let load = |side: &mut Side| {
             let own = side.own;
@@ -310,9 +337,11 @@ impl TwoWay {
                 *r = b[g];
             }
             side.rhs[own..].iter_mut().for_each(|r| *r = 0.0);
-            side.forward();
+            side.forward()
         };
-        rayon::join(|| load(first), || load(second));
+        let (r0, r1) = rayon::join(|| load(first), || load(second));
+        r0?;
+        r1?;
         let s = self.separator.len();
         for (i, (r, &g)) in self.separator_rhs.iter_mut().zip(&self.separator).enumerate() {
             *r = b[g] + self.sides[0].rhs[self.sides[0].own + i] + self.sides[1].rhs[self.sides[1].own + i];
@@ -331,9 +360,11 @@ impl TwoWay {
         let back = |side: &mut Side| {
             let own = side.own;
             side.rhs[own..].copy_from_slice(xs);
-            side.backward();
+            side.backward()
         };
-        rayon::join(|| back(first), || back(second));
+        let (r0, r1) = rayon::join(|| back(first), || back(second));
+        r0?;
+        r1?;
         for side in &self.sides {
             for (r, &g) in side.rhs.iter().zip(&side.block.forward).take(side.own) {
                 x[g] = *r;
@@ -342,6 +373,7 @@ impl TwoWay {
         for (v, &g) in xs.iter().zip(&self.separator) {
             x[g] = *v;
         }
+        Ok(())
     }
 }
 
