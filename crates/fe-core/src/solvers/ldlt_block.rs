@@ -19,7 +19,7 @@ use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
-use super::subtree_split::{SubtreeSplit, Supernodes};
+use super::subtree_split::{supernode_work, SubtreeSplit, Supernodes};
 use crate::linear_solver::SolverError;
 use crate::sparse::CscMatrix;
 
@@ -190,8 +190,7 @@ impl LdltBlock {
         })
     }
 
-    /// The factorisation's work in multiply-adds: `Σ_j c_j²` over the columns, `c_j` the
-    /// column's entries below and on the diagonal.
+    /// The factorisation's work measure, [`supernode_work`] summed over the supernodes.
     pub(super) fn work(&self) -> f64 {
         let Some(sn) = self.supernodal() else {
             return f64::INFINITY;
@@ -199,8 +198,7 @@ impl LdltBlock {
         (0..sn.n_supernodes())
             .map(|s| {
                 let size = sn.supernode_end()[s] - sn.supernode_begin()[s];
-                let below = sn.supernode(s).pattern().len();
-                (0..size).map(|j| ((size - j + below) as f64).powi(2)).sum::<f64>()
+                supernode_work(size, sn.supernode(s).pattern().len())
             })
             .sum()
     }

@@ -16,6 +16,12 @@
 //! block, the rebuild of that block, and the factor of the Schur complement,
 //! [`super::two_way`]).
 
+/// A supernode's work measure: `Σ_j c_j²` over its `size` columns, `c_j` a column's entries
+/// on and below the diagonal with `below` rows under the diagonal block.
+pub fn supernode_work(size: usize, below: usize) -> f64 {
+    (0..size).map(|j| ((size - j + below) as f64).powi(2)).sum()
+}
+
 /// How many times a subtree that outweighs the others may be opened.
 pub const MAX_OPENINGS: usize = 8;
 
@@ -56,7 +62,7 @@ impl SubtreeSplit {
         for s in 0..ns {
             let below = nodes.patterns[s];
             let k = size(s);
-            subtree_work[s] += (0..k).map(|j| ((k - j + below.len()) as f64).powi(2)).sum::<f64>();
+            subtree_work[s] += supernode_work(k, below.len());
             if let Some(&first) = below.first() {
                 let p = of_column[first];
                 parent[s] = p;
