@@ -88,3 +88,29 @@ fn fast_chooses_its_coarser_resolution_and_says_so() {
     // Within Fast's 5 % of the study's converged 0.0189 (docs/paper-study.md).
     assert!((mu(&r) / 0.0189 - 1.0).abs() < 0.05, "µ_force {}", mu(&r));
 }
+
+/// `Fast`'s sliding increment test, 1e−3 of an element instead of 1e−5: the same µ_force and
+/// penetration to well within `Fast`'s error, in fewer Newton iterations (the residual test at
+/// 1e−3 of the load holds each step as before).
+#[test]
+fn a_looser_increment_test_keeps_the_result_and_saves_iterations() {
+    let tight = run(&["numerics.relative_tolerance=1e-3"]);
+    let loose = run(&[
+        "numerics.relative_tolerance=1e-3",
+        "numerics.relative_increment_tolerance=1e-3",
+    ]);
+    let iterations = |r: &RunResult| r.summary.sliding.as_ref().unwrap().sliding_newton_iterations;
+    let pen = |r: &RunResult| r.summary.penetration_um;
+    println!(
+        "µ_force {:.9} against {:.9}, penetration {:.9} against {:.9} µm, sliding iterations {} against {}",
+        mu(&loose),
+        mu(&tight),
+        pen(&loose),
+        pen(&tight),
+        iterations(&loose),
+        iterations(&tight)
+    );
+    assert!((mu(&loose) / mu(&tight) - 1.0).abs() < 1e-4);
+    assert!((pen(&loose) / pen(&tight) - 1.0).abs() < 1e-4);
+    assert!(iterations(&loose) < iterations(&tight));
+}

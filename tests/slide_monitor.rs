@@ -63,6 +63,7 @@ fn settings() -> SlidingSettings {
         min_periods: 2,
         steady_tolerance: 1e-3,
         relative_tolerance: 1e-8,
+        relative_increment_tolerance: fe_core::sliding::DEFAULT_RELATIVE_INCREMENT_TOLERANCE,
         newton: Default::default(),
     }
 }

@@ -140,12 +140,20 @@ pub fn rungs(h: f64, ds: f64, block_um: f64, period_um: f64) -> Vec<Rung> {
         ),
         rung(
             &format!("newton_{:e}", crate::preset::FAST_RELATIVE_TOLERANCE),
-            format!("Newton tolerance {:e} (Fast's)", crate::preset::FAST_RELATIVE_TOLERANCE),
+            format!(
+                "Newton tolerances {:e} on the residual and {:e} of an element on the increment (Fast's)",
+                crate::preset::FAST_RELATIVE_TOLERANCE,
+                crate::preset::FAST_RELATIVE_INCREMENT_TOLERANCE
+            ),
             vec![
                 acc.clone(),
                 format!(
                     "numerics.relative_tolerance={:e}",
                     crate::preset::FAST_RELATIVE_TOLERANCE
+                ),
+                format!(
+                    "numerics.relative_increment_tolerance={:e}",
+                    crate::preset::FAST_RELATIVE_INCREMENT_TOLERANCE
                 ),
             ],
         ),

@@ -16,6 +16,7 @@
 //! | Prony terms outside the run's band folded (margin) | no | 1000 | 100 |
 //! | block height (`block.height_um`) | 500 µm | 500 µm | min(500 µm, 2 periods) |
 //! | Newton tolerance (`numerics.relative_tolerance`) | 1e−7 | 1e−7 | 1e−3 |
+//! | Newton increment test of a sliding step, × face element (`numerics.relative_increment_tolerance`) | 1e−5 | 1e−5 | 1e−3 |
 //! | steady test (`loading.steady_tolerance`) | 0.005 | 0.005 | 0.02 |
 //!
 //! The block: the contact's fields decay like `exp(−2πy/λ)` (3e−6 at two periods), so the height beyond
@@ -31,7 +32,7 @@ use crate::scene::Scene;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Preset {
     /// Within 5 % of the ladder's finest rung in µ_force (measured: 1.3–3.1 %), and quicker
-    /// than `Accurate`: 18× (side by side) on surface A at 25 °C, 9.5–10.8× on B at 25 °C, 64× on
+    /// than `Accurate`: 18× (side by side) on surface A at 25 °C, 11.3× on B at 25 °C, 64× on
     /// A at −35 °C in the ladder (docs/presets.md).
     Fast,
     /// Within 1 % of the ladder's finest rung in µ_force (measured: 0.30–0.68 %).
@@ -89,6 +90,11 @@ pub const FAST_BAND_MARGIN: f64 = 100.0;
 /// iterations (docs/presets.md).
 pub const FAST_RELATIVE_TOLERANCE: f64 = 1e-3;
 
+/// The sliding step's Newton increment test under `Fast`, relative to the face element: the
+/// same 1e−3 as its residual test. Measured against the default 1e−5 on `Fast`'s three ladder
+/// cells: µ_force within 1.2e−5 (relative), 2–12 % fewer Newton iterations (docs/presets.md).
+pub const FAST_RELATIVE_INCREMENT_TOLERANCE: f64 = 1e-3;
+
 /// Fills the keys `preset` sets that the scene does not give (`given(path)`: whether the
 /// scene or an override gave that key).
 pub fn fill(scene: &mut Scene, given: impl Fn(&str) -> bool) -> Result<(), AppError> {
@@ -98,6 +104,9 @@ pub fn fill(scene: &mut Scene, given: impl Fn(&str) -> bool) -> Result<(), AppEr
     if preset == Preset::Fast {
         if !given("numerics.relative_tolerance") {
             scene.numerics.relative_tolerance = FAST_RELATIVE_TOLERANCE;
+        }
+        if !given("numerics.relative_increment_tolerance") {
+            scene.numerics.relative_increment_tolerance = Some(FAST_RELATIVE_INCREMENT_TOLERANCE);
         }
         if !given("loading.steady_tolerance") {
             scene.loading.steady_tolerance = 0.02;
@@ -182,15 +191,21 @@ mod tests {
         let fast = default_with(&["preset=Fast"]);
         assert_eq!(fast.preset, Some(Preset::Fast));
         assert_eq!(fast.numerics.relative_tolerance, FAST_RELATIVE_TOLERANCE);
+        assert_eq!(
+            fast.numerics.relative_increment_tolerance,
+            Some(FAST_RELATIVE_INCREMENT_TOLERANCE)
+        );
         assert_eq!(fast.loading.steady_tolerance, 0.02);
         assert_eq!(fast.block.height_um, 200.0, "two periods of surface A");
         // Given keys are kept, from the text or from --set.
         let kept = default_with(&[
             "preset=Fast",
             "numerics.relative_tolerance=1e-7",
+            "numerics.relative_increment_tolerance=1e-5",
             "block.height_um=500.0",
         ]);
         assert_eq!(kept.numerics.relative_tolerance, 1e-7);
+        assert_eq!(kept.numerics.relative_increment_tolerance, Some(1e-5));
         assert_eq!(kept.block.height_um, 500.0);
         assert_eq!(kept.loading.steady_tolerance, 0.02);
         let text = "Scene(preset: Fast, surface: Sine(wavelength_um: 10.0, amplitude_um: 0.5), \

@@ -338,6 +338,10 @@ pub struct Numerics {
     /// without a preset 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prony_band_margin: Option<f64>,
+    /// Transient sliding: Newton's increment test, the error a step leaves relative to the
+    /// face element, in (0, 1). Default: the preset's (`Fast` 1e-3; otherwise 1e-5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relative_increment_tolerance: Option<f64>,
 }
 
 impl Default for Numerics {
@@ -349,6 +353,7 @@ impl Default for Numerics {
             max_iterations: 25,
             line_search: LineSearchSpec::Energy,
             prony_band_margin: None,
+            relative_increment_tolerance: None,
         }
     }
 }

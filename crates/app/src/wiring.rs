@@ -203,6 +203,13 @@ pub fn validate_loading(scene: &Scene) -> Result<(), AppError> {
             "numerics.relative_tolerance must lie in (0, 1)".into(),
         ));
     }
+    if let Some(t) = scene.numerics.relative_increment_tolerance {
+        if !(t > 0.0 && t < 1.0) {
+            return Err(AppError::Invalid(format!(
+                "numerics.relative_increment_tolerance must lie in (0, 1) (a fraction of the face element), got {t}"
+            )));
+        }
+    }
     if let Some(m) = scene.numerics.prony_band_margin {
         if !(m == 0.0 || (m.is_finite() && m >= 1.0)) {
             return Err(AppError::Invalid(format!(
@@ -275,6 +282,10 @@ pub fn sliding_settings(scene: &Scene, surface: &dyn RoughSurface, face_spacing_
         min_periods: l.min_periods,
         steady_tolerance: l.steady_tolerance,
         relative_tolerance: indentation.relative_tolerance,
+        relative_increment_tolerance: scene
+            .numerics
+            .relative_increment_tolerance
+            .unwrap_or(fe_core::sliding::DEFAULT_RELATIVE_INCREMENT_TOLERANCE),
         newton: indentation.newton,
     }
 }
@@ -430,7 +441,30 @@ mod tests {
         assert_eq!(settings.steady_tolerance, 0.005);
         assert_eq!(settings.slide_increment, 2.0, "λ/50 of the 100 µm sine");
         assert_eq!(settings.newton, indentation_settings(&s).newton);
+        assert_eq!(settings.relative_increment_tolerance, 1e-5);
         assert!(validate_steady_state(&s).is_ok());
+        let fast = Scene::default_scene(&["preset=Fast".into()]).unwrap();
+        let settings = sliding_settings(&fast, surface.as_ref(), 1.0);
+        assert_eq!(settings.relative_increment_tolerance, 1e-3);
+    }
+
+    #[test]
+    fn the_increment_tolerance_is_a_fraction_of_an_element() {
+        for (t, ok) in [
+            (1e-3, true),
+            (0.0, false),
+            (1.0, false),
+            (-1e-5, false),
+            (f64::NAN, false),
+        ] {
+            let mut s = scene();
+            s.numerics.relative_increment_tolerance = Some(t);
+            let r = validate_loading(&s);
+            assert_eq!(r.is_ok(), ok, "{t}: {r:?}");
+            if let Err(e) = r {
+                assert!(e.to_string().contains("relative_increment_tolerance"), "{e}");
+            }
+        }
     }
 
     #[test]

@@ -48,9 +48,16 @@ pub struct SlidingSettings {
     pub steady_tolerance: f64,
     /// Relative residual tolerance (× total load).
     pub relative_tolerance: f64,
+    /// Newton's increment test of a sliding step: the error a step leaves, relative to the
+    /// face element (× `mesh.contact_size`; [`DEFAULT_RELATIVE_INCREMENT_TOLERANCE`]).
+    pub relative_increment_tolerance: f64,
     /// Newton settings.
     pub newton: NewtonSettings,
 }
+
+/// The default of [`SlidingSettings::relative_increment_tolerance`]: 10⁻⁵ of a face element,
+/// far below what any output resolves and above the residual floor.
+pub const DEFAULT_RELATIVE_INCREMENT_TOLERANCE: f64 = 1e-5;
 
 /// What a sliding run recorded.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -306,8 +313,7 @@ impl<'m, 'o> Sliding<'m, 'o> {
         let total = state.load;
         let mut ns = settings.newton;
         ns.residual_tolerance = settings.relative_tolerance * total;
-        // 10⁻⁵ of an element: far below what any output resolves, above the residual floor.
-        ns.increment_tolerance = 1e-5 * model.mesh.contact_size;
+        ns.increment_tolerance = settings.relative_increment_tolerance * model.mesh.contact_size;
         let n = model.size();
         Ok(Self {
             matrix: model.matrix(),
