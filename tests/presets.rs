@@ -91,13 +91,13 @@ fn fast_chooses_its_coarser_resolution_and_says_so() {
 
 /// `Fast`'s sliding increment test, 1e−3 of an element instead of 1e−5: the same µ_force and
 /// penetration to well within `Fast`'s error, in fewer Newton iterations (the residual test at
-/// 1e−3 of the load holds each step as before).
+/// 1e−3 of the load holds each step as before, and no step is accepted above it).
 #[test]
 fn a_looser_increment_test_keeps_the_result_and_saves_iterations() {
     let tight = run(&["numerics.relative_tolerance=1e-3"]);
     let loose = run(&[
         "numerics.relative_tolerance=1e-3",
-        "numerics.relative_increment_tolerance=1e-3",
+        "numerics.sliding_increment_tolerance=1e-3",
     ]);
     let iterations = |r: &RunResult| r.summary.sliding.as_ref().unwrap().sliding_newton_iterations;
     let pen = |r: &RunResult| r.summary.penetration_um;
@@ -113,4 +113,7 @@ fn a_looser_increment_test_keeps_the_result_and_saves_iterations() {
     assert!((mu(&loose) / mu(&tight) - 1.0).abs() < 1e-4);
     assert!((pen(&loose) / pen(&tight) - 1.0).abs() < 1e-4);
     assert!(iterations(&loose) < iterations(&tight));
+    // The residual test (1e−3 of the load) still ends every step: none accepted on a stalled
+    // increment with the residual above it.
+    assert_eq!(loose.summary.accepted_loose_steps, 0);
 }

@@ -143,7 +143,7 @@ pub fn rungs(h: f64, ds: f64, block_um: f64, period_um: f64) -> Vec<Rung> {
             format!(
                 "Newton tolerances {:e} on the residual and {:e} of an element on the increment (Fast's)",
                 crate::preset::FAST_RELATIVE_TOLERANCE,
-                crate::preset::FAST_RELATIVE_INCREMENT_TOLERANCE
+                crate::preset::FAST_SLIDING_INCREMENT_TOLERANCE
             ),
             vec![
                 acc.clone(),
@@ -152,8 +152,8 @@ pub fn rungs(h: f64, ds: f64, block_um: f64, period_um: f64) -> Vec<Rung> {
                     crate::preset::FAST_RELATIVE_TOLERANCE
                 ),
                 format!(
-                    "numerics.relative_increment_tolerance={:e}",
-                    crate::preset::FAST_RELATIVE_INCREMENT_TOLERANCE
+                    "numerics.sliding_increment_tolerance={:e}",
+                    crate::preset::FAST_SLIDING_INCREMENT_TOLERANCE
                 ),
             ],
         ),
@@ -444,6 +444,16 @@ mod tests {
             ["mesh.contact_size_um=2.5e-1", "loading.slide_increment_um=4e0"]
         );
         assert_eq!(find("block_2periods")[1], "block.height_um=2e2");
+        // The Newton rung moves both of Fast's Newton tests, as Fast does.
+        let newton = Scene::default_scene(&find("newton_1e-3")).unwrap();
+        assert_eq!(
+            newton.numerics.relative_tolerance,
+            crate::preset::FAST_RELATIVE_TOLERANCE
+        );
+        assert_eq!(
+            crate::preset::sliding_increment_tolerance(&newton),
+            crate::preset::FAST_SLIDING_INCREMENT_TOLERANCE
+        );
         assert_eq!(find("default"), ["preset=None", "numerics.prony_band_margin=0"]);
         let plain = Scene::default_scene(&find("default")).unwrap();
         assert_eq!((plain.preset, crate::preset::band_margin(&plain)), (None, None));

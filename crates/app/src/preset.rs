@@ -16,7 +16,7 @@
 //! | Prony terms outside the run's band folded (margin) | no | 1000 | 100 |
 //! | block height (`block.height_um`) | 500 µm | 500 µm | min(500 µm, 2 periods) |
 //! | Newton tolerance (`numerics.relative_tolerance`) | 1e−7 | 1e−7 | 1e−3 |
-//! | Newton increment test of a sliding step, × face element (`numerics.relative_increment_tolerance`) | 1e−5 | 1e−5 | 1e−3 |
+//! | Newton increment test of a sliding step, × face element (`numerics.sliding_increment_tolerance`) | 1e−5 | 1e−5 | 1e−3 |
 //! | steady test (`loading.steady_tolerance`) | 0.005 | 0.005 | 0.02 |
 //!
 //! The block: the contact's fields decay like `exp(−2πy/λ)` (3e−6 at two periods), so the height beyond
@@ -85,15 +85,29 @@ pub const ACCURATE_BAND_MARGIN: f64 = 1000.0;
 pub const FAST_BAND_MARGIN: f64 = 100.0;
 
 /// The Newton residual tolerance under `Fast`, relative to the load. The increment test
-/// (an error left of 1e−5 of an element) still holds each step. Measured against 1e−5 on
-/// `Fast`'s three ladder cells: µ_force within 2e−4, and B at 25 °C takes 22 % fewer Newton
-/// iterations (docs/presets.md).
+/// ([`FAST_SLIDING_INCREMENT_TOLERANCE`] of an element) still holds each step. Measured
+/// against 1e−5 on `Fast`'s three ladder cells, with the increment test at 1e−5: µ_force
+/// within 2e−4, and B at 25 °C takes 22 % fewer Newton iterations (docs/presets.md).
 pub const FAST_RELATIVE_TOLERANCE: f64 = 1e-3;
 
 /// The sliding step's Newton increment test under `Fast`, relative to the face element: the
 /// same 1e−3 as its residual test. Measured against the default 1e−5 on `Fast`'s three ladder
 /// cells: µ_force within 1.2e−5 (relative), 2–12 % fewer Newton iterations (docs/presets.md).
-pub const FAST_RELATIVE_INCREMENT_TOLERANCE: f64 = 1e-3;
+pub const FAST_SLIDING_INCREMENT_TOLERANCE: f64 = 1e-3;
+
+/// The sliding step's Newton increment test of `scene`, as a fraction of the face element:
+/// `numerics.sliding_increment_tolerance`, else its preset's ([`FAST_SLIDING_INCREMENT_TOLERANCE`]
+/// under `Fast`), else fe-core's 1e−5. Taken at use, as [`band_margin`] is, so that a resolved
+/// scene stays the scene it was resolved from.
+pub fn sliding_increment_tolerance(scene: &Scene) -> f64 {
+    scene
+        .numerics
+        .sliding_increment_tolerance
+        .unwrap_or(match scene.preset {
+            Some(Preset::Fast) => FAST_SLIDING_INCREMENT_TOLERANCE,
+            None | Some(Preset::Accurate) => fe_core::sliding::DEFAULT_RELATIVE_INCREMENT_TOLERANCE,
+        })
+}
 
 /// Fills the keys `preset` sets that the scene does not give (`given(path)`: whether the
 /// scene or an override gave that key).
@@ -104,9 +118,6 @@ pub fn fill(scene: &mut Scene, given: impl Fn(&str) -> bool) -> Result<(), AppEr
     if preset == Preset::Fast {
         if !given("numerics.relative_tolerance") {
             scene.numerics.relative_tolerance = FAST_RELATIVE_TOLERANCE;
-        }
-        if !given("numerics.relative_increment_tolerance") {
-            scene.numerics.relative_increment_tolerance = Some(FAST_RELATIVE_INCREMENT_TOLERANCE);
         }
         if !given("loading.steady_tolerance") {
             scene.loading.steady_tolerance = 0.02;
@@ -191,21 +202,20 @@ mod tests {
         let fast = default_with(&["preset=Fast"]);
         assert_eq!(fast.preset, Some(Preset::Fast));
         assert_eq!(fast.numerics.relative_tolerance, FAST_RELATIVE_TOLERANCE);
-        assert_eq!(
-            fast.numerics.relative_increment_tolerance,
-            Some(FAST_RELATIVE_INCREMENT_TOLERANCE)
-        );
+        assert_eq!(sliding_increment_tolerance(&fast), FAST_SLIDING_INCREMENT_TOLERANCE);
+        assert_eq!(sliding_increment_tolerance(&plain), 1e-5);
+        assert_eq!(fast.numerics.sliding_increment_tolerance, None, "taken at use");
         assert_eq!(fast.loading.steady_tolerance, 0.02);
         assert_eq!(fast.block.height_um, 200.0, "two periods of surface A");
         // Given keys are kept, from the text or from --set.
         let kept = default_with(&[
             "preset=Fast",
             "numerics.relative_tolerance=1e-7",
-            "numerics.relative_increment_tolerance=1e-5",
+            "numerics.sliding_increment_tolerance=1e-5",
             "block.height_um=500.0",
         ]);
         assert_eq!(kept.numerics.relative_tolerance, 1e-7);
-        assert_eq!(kept.numerics.relative_increment_tolerance, Some(1e-5));
+        assert_eq!(sliding_increment_tolerance(&kept), 1e-5);
         assert_eq!(kept.block.height_um, 500.0);
         assert_eq!(kept.loading.steady_tolerance, 0.02);
         let text = "Scene(preset: Fast, surface: Sine(wavelength_um: 10.0, amplitude_um: 0.5), \

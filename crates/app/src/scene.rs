@@ -338,10 +338,11 @@ pub struct Numerics {
     /// without a preset 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prony_band_margin: Option<f64>,
-    /// Transient sliding: Newton's increment test, the error a step leaves relative to the
-    /// face element, in (0, 1). Default: the preset's (`Fast` 1e-3; otherwise 1e-5).
+    /// Transient sliding: Newton's increment test of a step, the error it leaves as a
+    /// fraction of the face element, in (0, 1) (the indentation keeps 1e-7). Default: the
+    /// preset's (`Fast` 1e-3; otherwise 1e-5; `preset::sliding_increment_tolerance`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub relative_increment_tolerance: Option<f64>,
+    pub sliding_increment_tolerance: Option<f64>,
 }
 
 impl Default for Numerics {
@@ -353,7 +354,7 @@ impl Default for Numerics {
             max_iterations: 25,
             line_search: LineSearchSpec::Energy,
             prony_band_margin: None,
-            relative_increment_tolerance: None,
+            sliding_increment_tolerance: None,
         }
     }
 }

@@ -203,10 +203,10 @@ pub fn validate_loading(scene: &Scene) -> Result<(), AppError> {
             "numerics.relative_tolerance must lie in (0, 1)".into(),
         ));
     }
-    if let Some(t) = scene.numerics.relative_increment_tolerance {
+    if let Some(t) = scene.numerics.sliding_increment_tolerance {
         if !(t > 0.0 && t < 1.0) {
             return Err(AppError::Invalid(format!(
-                "numerics.relative_increment_tolerance must lie in (0, 1) (a fraction of the face element), got {t}"
+                "numerics.sliding_increment_tolerance must lie in (0, 1) (a fraction of the face element), got {t}"
             )));
         }
     }
@@ -282,10 +282,7 @@ pub fn sliding_settings(scene: &Scene, surface: &dyn RoughSurface, face_spacing_
         min_periods: l.min_periods,
         steady_tolerance: l.steady_tolerance,
         relative_tolerance: indentation.relative_tolerance,
-        relative_increment_tolerance: scene
-            .numerics
-            .relative_increment_tolerance
-            .unwrap_or(fe_core::sliding::DEFAULT_RELATIVE_INCREMENT_TOLERANCE),
+        relative_increment_tolerance: crate::preset::sliding_increment_tolerance(scene),
         newton: indentation.newton,
     }
 }
@@ -458,11 +455,11 @@ mod tests {
             (f64::NAN, false),
         ] {
             let mut s = scene();
-            s.numerics.relative_increment_tolerance = Some(t);
+            s.numerics.sliding_increment_tolerance = Some(t);
             let r = validate_loading(&s);
             assert_eq!(r.is_ok(), ok, "{t}: {r:?}");
             if let Err(e) = r {
-                assert!(e.to_string().contains("relative_increment_tolerance"), "{e}");
+                assert!(e.to_string().contains("sliding_increment_tolerance"), "{e}");
             }
         }
     }

@@ -85,7 +85,7 @@ fn key() -> impl Strategy<Value = String> {
         Just("contact"),
         Just("material"),
         Just("numerics.relative_tolerance"),
-        Just("numerics.relative_increment_tolerance"),
+        Just("numerics.sliding_increment_tolerance"),
         Just("output.checkpoint_every"),
         Just("no.such.key"),
         Just(""),
