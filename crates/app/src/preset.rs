@@ -32,7 +32,7 @@ use crate::scene::Scene;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Preset {
     /// Within 5 % of the ladder's finest rung in µ_force (measured: 1.3–3.1 %), and quicker
-    /// than `Accurate`: 18× (side by side) on surface A at 25 °C, 11.3× on B at 25 °C, 64× on
+    /// than `Accurate`, side by side: 10.6× on surface A at 25 °C, 11.8× on B at 25 °C; 70× on
     /// A at −35 °C in the ladder (docs/presets.md).
     Fast,
     /// Within 1 % of the ladder's finest rung in µ_force (measured: 0.30–0.68 %).
