@@ -75,7 +75,9 @@ fn fast_chooses_its_coarser_resolution_and_says_so() {
     let res = r.summary.resolution.as_ref().unwrap();
     assert_eq!((res.contact_size_um, res.slide_increment_um), (1.0, Some(4.0)));
     assert!(
-        res.reason.contains("target 6") && res.reason.contains("Prony terms"),
+        res.reason.contains("target 6")
+            && res.reason.contains("Prony terms")
+            && res.reason.contains("increment test at 1e-3 of a face element"),
         "{}",
         res.reason
     );

@@ -87,6 +87,14 @@ impl Simulation {
             tracing::info!("{}", b.describe());
             resolution.prony_band = Some(b);
         }
+        let increment_tolerance = crate::preset::sliding_increment_tolerance(&scene);
+        let slides = scene.procedure() == crate::scene::Procedure::Transient && scene.loading.speed_mm_s > 0.0;
+        if slides && increment_tolerance != fe_core::sliding::DEFAULT_RELATIVE_INCREMENT_TOLERANCE {
+            let said = format!("a sliding step's Newton increment test at {increment_tolerance:e} of a face element");
+            tracing::info!("{said}");
+            resolution.reason.push_str("; ");
+            resolution.reason.push_str(&said);
+        }
         let law = match band {
             Some(_) => law_material.build(scene.temperature_c, None)?,
             None => law,
