@@ -89,23 +89,11 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         if booked.is_none() {
             t[3] = f64::NAN;
         }
-        let clock = Instant::now();
-        solver.factorize(&k).map_err(fe_core::FeError::from)?;
-        t[4] = clock.elapsed().as_secs_f64();
-        let clock = Instant::now();
-        solver.solve(&r, &mut x).map_err(fe_core::FeError::from)?;
-        t[5] = clock.elapsed().as_secs_f64();
-        if let Some(reference) = reference.as_mut() {
-            let clock = Instant::now();
-            reference.factorize(&k).map_err(fe_core::FeError::from)?;
-            t[6] = clock.elapsed().as_secs_f64();
-            let clock = Instant::now();
-            reference.solve(&r, &mut x_whole).map_err(fe_core::FeError::from)?;
-            t[7] = clock.elapsed().as_secs_f64();
-        } else {
-            t[6] = f64::NAN;
-            t[7] = f64::NAN;
-        }
+        [t[4], t[5]] = factorise_and_solve(&mut *solver, &k, &r, &mut x)?;
+        [t[6], t[7]] = match reference.as_mut() {
+            Some(reference) => factorise_and_solve(reference.as_mut(), &k, &r, &mut x_whole)?,
+            None => [f64::NAN; 2],
+        };
         if round > 0 {
             times.iter_mut().zip(t).for_each(|(v, t)| v.push(t));
         }
@@ -154,4 +142,19 @@ pub fn passes(args: &BenchArgs) -> Result<(), AppError> {
         }
     }
     Ok(())
+}
+
+/// Seconds of one numeric factorisation of `k` by `solver` and of one solve of `k x = r`.
+fn factorise_and_solve(
+    solver: &mut dyn LinearSolver,
+    k: &fe_core::sparse::CscMatrix,
+    r: &[f64],
+    x: &mut [f64],
+) -> Result<[f64; 2], AppError> {
+    let clock = Instant::now();
+    solver.factorize(k).map_err(fe_core::FeError::from)?;
+    let factorisation = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    solver.solve(r, x).map_err(fe_core::FeError::from)?;
+    Ok([factorisation, clock.elapsed().as_secs_f64()])
 }
